@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package sylva's build, tests, demo and benchmarks need.
+# Idempotent: when everything is present it only runs dpkg-query and exits (about a second).
+# `apt-get update` runs only when something is missing. Needs root (or sudo) to install.
+set -euo pipefail
+
+PACKAGES=(
+  # toolchain
+  build-essential cmake ninja-build ccache pkg-config git
+  # core math, parallelism
+  libeigen3-dev libtbb-dev
+  # mapping: OpenVDB (+ Boost iostreams, Blosc, Imath it links)
+  libopenvdb-dev libboost-iostreams-dev libblosc-dev
+  # learning: libtorch CPU with OpenBLAS (without libopenblas0-pthread libtorch falls back
+  # to reference BLAS: ~15x slower matmul, see shared/docs/performance-notes.md)
+  libtorch-dev libopenblas0-pthread libopenblas-pthread-dev
+  # simulator ray casting
+  libembree-dev
+  # camera
+  libopencv-dev
+  # config, CLI, logging
+  nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
+  # recordings: rosbag2 sqlite3 + MCAP compression, images
+  libsqlite3-dev libzstd-dev liblz4-dev libpng-dev zlib1g-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev liboctomap-dev
+  # The viewer's browser test (issue 11) adds chromium and uses the machine's node/npm;
+  # it is not listed here yet because nothing uses it.
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q '^install ok installed$'; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then SUDO=sudo; else
+    echo "sylva: error: missing packages (${missing[*]}) and not root; run: sudo $0" >&2
+    exit 1
+  fi
+fi
+
+echo "install-deps: installing ${#missing[@]} package(s): ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,2 @@
+// placeholder until the las reader lands (being written now)
+#include "sylva/io/las.hpp"

@@ -1,0 +1,27 @@
+# One GoogleTest executable per module test file; CTest runs each as one test
+# (gtest_discover_tests would add a configure-time step per binary for little gain).
+add_library(sylva_testing INTERFACE)
+target_include_directories(sylva_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sylva_testing INTERFACE
+  SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}"
+  SYLVA_BINARY="$<TARGET_FILE:sylva>")
+target_link_libraries(sylva_testing INTERFACE GTest::gtest GTest::gtest_main)
+
+function(sylva_add_test name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE sylva_testing ${ARGN})
+  add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+endfunction()
+
+sylva_add_test(test_lie core/test_lie.cpp sylva_core)
+sylva_add_test(test_point_cloud core/test_point_cloud.cpp sylva_core)
+sylva_add_test(test_config core/test_config.cpp sylva_core)
+sylva_add_test(test_file_util core/test_file_util.cpp sylva_core)
+sylva_add_test(test_kitti io/test_kitti.cpp sylva_io)
+sylva_add_test(test_ply io/test_ply.cpp sylva_io)
+sylva_add_test(test_las io/test_las.cpp sylva_io)
+sylva_add_test(test_pcd io/test_pcd.cpp sylva_io)
+sylva_add_test(test_trajectory io/test_trajectory.cpp sylva_io)
+sylva_add_test(test_cli apps/test_cli.cpp nlohmann_json::nlohmann_json)
+add_dependencies(test_cli sylva)
