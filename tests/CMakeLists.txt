@@ -1,7 +1,7 @@
 # One GoogleTest executable per module test file; CTest runs each as one test
 # (gtest_discover_tests would add a configure-time step per binary for little gain).
 add_library(sylva_testing INTERFACE)
-target_include_directories(sylva_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sylva_testing INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/testing)
 target_compile_definitions(sylva_testing INTERFACE
   SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}"
   SYLVA_BINARY="$<TARGET_FILE:sylva>")

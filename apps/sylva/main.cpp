@@ -1,1 +1,106 @@
-int main(){return 0;}
+// sylva command line: parses arguments, calls the library, reports.
+// Exit codes (docs/ARCHITECTURE.md): 0 success, 1 runtime error, 2 usage error;
+// every error is one line `sylva: error: <what> (<context>)` on stderr.
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "sylva/core/error.hpp"
+#include "sylva/io/cloud_io.hpp"
+#include "sylva/io/info.hpp"
+#include "sylva/io/pcd.hpp"
+#include "sylva/io/ply.hpp"
+#include "sylva/io/trajectory.hpp"
+
+namespace {
+
+struct ConvertArgs {
+  std::string input, output, format;
+  bool ascii = false;
+};
+
+int run_info(const std::string& input, const std::string& labels, bool as_json) {
+  sylva::io::InfoOptions opt;
+  opt.labels = labels;
+  const nlohmann::json info = sylva::io::describe(input, opt);
+  if (as_json) std::cout << info.dump(2) << "\n";
+  else std::cout << sylva::io::format_info_text(info);
+  return 0;
+}
+
+int run_convert(const ConvertArgs& a) {
+  using namespace sylva::io;
+  const FileKind kind = detect_kind(a.input);
+  std::string ext = std::filesystem::path(a.output).extension().string();
+  if (kind == FileKind::TumTrajectory || kind == FileKind::KittiPoses) {
+    const Trajectory t = kind == FileKind::TumTrajectory ? read_tum(a.input) : read_kitti_poses(a.input);
+    const std::string to = !a.format.empty() ? a.format : ext == ".tum" ? "tum" : ext == ".kitti" ? "kitti" : "";
+    if (to == "tum") write_tum(a.output, t);
+    else if (to == "kitti") write_kitti_poses(a.output, t);
+    else throw sylva::Error("say --format tum or --format kitti for a trajectory output", a.output);
+    return 0;
+  }
+  const CloudFile f = read_cloud(a.input);
+  if (a.ascii && ext == ".ply") write_ply(a.output, f.cloud, PlyFormat::Ascii);
+  else if (a.ascii && ext == ".pcd") write_pcd(a.output, f.cloud, PcdData::Ascii);
+  else write_cloud(a.output, f.cloud);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"sylva: LiDAR-inertial odometry and traversability mapping under forest canopy", "sylva"};
+  app.set_version_flag("--version", std::string(SYLVA_VERSION));
+  app.require_subcommand(1);
+  bool quiet = false, progress = false;
+  app.add_flag("--quiet", quiet, "No progress output");
+  app.add_flag("--progress", progress, "Force progress output even when not on a terminal");
+
+  std::string info_input, info_labels;
+  bool info_json = false;
+  CLI::App* info = app.add_subcommand("info", "What a file or sequence holds: points, fields, bounds, classes");
+  info->add_option("INPUT", info_input, "Point cloud (.ply .pcd .las KITTI .bin), label, calib, trajectory or sequence")
+      ->required();
+  info->add_option("--labels", info_labels, "SemanticKITTI .label file for a KITTI .bin scan");
+  info->add_flag("--json", info_json, "Print JSON");
+
+  ConvertArgs conv;
+  CLI::App* convert = app.add_subcommand("convert", "Convert between the formats io reads and writes");
+  convert->add_option("IN", conv.input, "Input point cloud or trajectory")->required();
+  convert->add_option("OUT", conv.output, "Output (.ply .pcd .bin; trajectories .tum .kitti)")->required();
+  convert->add_flag("--ascii", conv.ascii, "Write ascii PLY/PCD instead of binary");
+  convert->add_option("--format", conv.format, "Trajectory output format")->check(CLI::IsMember({"tum", "kitti"}));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "sylva: error: " << e.what() << " (run 'sylva --help')\n";
+    return 2;
+  }
+
+  try {
+    if (*info) return run_info(info_input, info_labels, info_json);
+    if (*convert) return run_convert(conv);
+  } catch (const sylva::Error& e) {
+    std::cerr << "sylva: error: " << e.message() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "sylva: error: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "sylva: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -4,7 +4,8 @@ add_library(sylva_io
   kitti.cpp
   las.cpp
   pcd.cpp
+  text.cpp
   ply.cpp
   trajectory.cpp
 )
-target_link_libraries(sylva_io PUBLIC sylva_core PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sylva_io PUBLIC sylva_core nlohmann_json::nlohmann_json)

@@ -1,1 +1,131 @@
+// Runs the real `sylva` binary: exit codes and the one-line error contract
+// (docs/ARCHITECTURE.md, "Command line").
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <string>
+
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sylva_testing.hpp"
+
+using sylva::testing::data;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out, err;
+};
+
+Result run(const std::string& args) {
+  sylva::testing::TempDir dir;
+  const std::string cmd = std::string(SYLVA_BINARY) + " " + args + " >" + dir.file("out") + " 2>" + dir.file("err");
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = sylva::testing::slurp(dir.file("out"));
+  r.err = sylva::testing::slurp(dir.file("err"));
+  return r;
+}
+
+std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+void expect_one_error_line(const Result& r) {
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.rfind("sylva: error: ", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+}  // namespace
+
+TEST(Cli, InfoLasJson) {
+  SYLVA_REQUIRE_DATA("forest/lidR_MixedConifer.las");
+  const Result r = run("info " + q(data("forest/lidR_MixedConifer.las")) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["points"], 37657);
+  EXPECT_EQ(j["class_field"], "classification");
+  EXPECT_EQ(j["class_histogram"]["2"], 5820);
+  EXPECT_EQ(j["kind"], "las");
+  EXPECT_TRUE(j.contains("bounds"));
+}
+
+TEST(Cli, InfoKittiScanWithLabels) {
+  SYLVA_REQUIRE_DATA("kitti00/labels/000000.label");
+  // Labels found beside the scan in the SemanticKITTI layout...
+  Result r = run("info " + q(data("kitti00/velodyne/000000.bin")) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["points"], 124668);
+  EXPECT_EQ(j["class_histogram"]["40"], 34228);
+  // ...or given explicitly.
+  r = run("info " + q(data("kitti00/velodyne/000000.bin")) + " --labels " + q(data("kitti00/labels/000000.label")) +
+          " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["class_histogram"]["70"], 27123);
+  // A scan without labels has no histogram.
+  r = run("info " + q(data("kitti00/velodyne/000004.bin")) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(r.out).contains("class_histogram"));
+  // Text output names the format and the count.
+  r = run("info " + q(data("kitti00/velodyne/000000.bin")));
+  EXPECT_NE(r.out.find("points: 124668"), std::string::npos) << r.out;
+}
+
+TEST(Cli, InfoOtherKinds) {
+  SYLVA_REQUIRE_DATA("kitti00/calib.txt");
+  for (const char* f : {"kitti00", "kitti00/calib.txt", "kitti00/poses.txt", "trajectories/fr2_desk_ORB.txt",
+                        "rellis3d/frame000104-1581624663_170.ply", "forest/TreeLS_pine_plot.las"}) {
+    const Result r = run("info " + q(data(f)) + " --json");
+    EXPECT_EQ(r.code, 0) << f << ": " << r.err;
+    EXPECT_NO_THROW(nlohmann::json::parse(r.out)) << f;
+  }
+  const auto seq = nlohmann::json::parse(run("info " + q(data("kitti00")) + " --json").out);
+  EXPECT_EQ(seq["scans"], 6);
+  EXPECT_EQ(seq["label_files"], 3);
+}
+
+TEST(Cli, ErrorsAreOneLineAndExit1) {
+  Result r = run("info /nonexistent");
+  EXPECT_EQ(r.code, 1);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("/nonexistent"), std::string::npos);
+  SYLVA_REQUIRE_DATA("forest/lidR_Megaplot.las");
+  sylva::testing::TempDir dir;
+  const std::string cut = sylva::testing::truncated_copy(data("forest/lidR_Megaplot.las"), 100000, dir, "cut.las");
+  r = run("info " + q(cut));
+  EXPECT_EQ(r.code, 1);
+  expect_one_error_line(r);
+  r = run("info " + q(data("kitti00/velodyne/000000.bin")) + " --labels " + q(data("kitti00/labels/000001.label")));
+  EXPECT_EQ(r.code, 1);
+  expect_one_error_line(r);
+}
+
+TEST(Cli, UsageErrorsExit2) {
+  Result r = run("info --no-such-flag x");
+  EXPECT_EQ(r.code, 2);
+  expect_one_error_line(r);
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  EXPECT_EQ(run("info").code, 2);
+  EXPECT_EQ(run("--help").code, 0);
+  EXPECT_EQ(run("info --help").code, 0);
+  EXPECT_EQ(run("--version").code, 0);
+}
+
+TEST(Cli, ConvertRoundTrip) {
+  SYLVA_REQUIRE_DATA("rellis3d/frame000104-1581624663_170.ply");
+  sylva::testing::TempDir dir;
+  ASSERT_EQ(run("convert " + q(data("rellis3d/frame000104-1581624663_170.ply")) + " " + q(dir.file("s.pcd"))).code, 0);
+  const auto j = nlohmann::json::parse(run("info " + q(dir.file("s.pcd")) + " --json").out);
+  EXPECT_EQ(j["points"], 131072);
+  EXPECT_NE(std::find(j["fields"].begin(), j["fields"].end(), "range"), j["fields"].end());
+  EXPECT_EQ(run("convert " + q(data("trajectories/fr2_desk_ORB.txt")) + " " + q(dir.file("t.kitti"))).code, 0);
+  EXPECT_EQ(nlohmann::json::parse(run("info " + q(dir.file("t.kitti")) + " --json").out)["poses"], 2893);
+  const Result bad = run("convert " + q(data("kitti00/calib.txt")) + " " + q(dir.file("x.ply")));
+  EXPECT_EQ(bad.code, 1);
+  expect_one_error_line(bad);
+}

@@ -8,7 +8,9 @@
 // with extras "return_number", "number_of_returns", "scan_angle" (degrees),
 // "user_data", "point_source_id", "red"/"green"/"blue" (and "nir") when present.
 // Each field of the LAS extra-bytes VLR (LASF_Spec, record 4) becomes an extra
-// of its own name with its scale/offset applied (e.g. lidR's "treeID").
+// of its own name with its scale/offset applied (e.g. lidR's "treeID"); a value
+// equal to the field's declared no-data value becomes NaN (lidR_MixedConifer
+// marks "no tree" with DBL_MAX).
 #include <string>
 #include <string_view>
 

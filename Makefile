@@ -1,0 +1,37 @@
+# sylva: the entry points. Each target installs what is missing, configures and builds.
+BUILD_DIR ?= build
+JOBS ?= $(shell nproc)
+CMAKE_FLAGS ?=
+DATA ?= ../shared/data
+export CCACHE_DIR ?= $(HOME)/.ccache
+
+.PHONY: deps configure build test demo bench asan clean
+
+deps:
+	@bash scripts/install-deps.sh
+
+configure: deps
+	@if [ ! -f $(BUILD_DIR)/build.ninja ]; then \
+	  cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS); fi
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+test: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# Until the simulator lands (issue 3), the demo shows what sylva reads on real recordings.
+demo: build
+	@bash scripts/demo.sh $(BUILD_DIR)/sylva $(DATA)
+
+bench: build
+	@$(BUILD_DIR)/bench/sylva_bench --benchmark_min_time=0.2
+
+# Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (CMakePresets.json: debug-asan).
+asan: deps
+	@cmake --preset debug-asan -G Ninja >/dev/null
+	@cmake --build build-asan -j $(JOBS)
+	@cd build-asan && ctest --output-on-failure -j $(JOBS)
+
+clean:
+	rm -rf $(BUILD_DIR) build-asan
