@@ -42,7 +42,7 @@ void write_file_atomic(const std::string& path, const std::function<void(std::os
   try {
     {
       std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-      if (!f) throw Error(std::string("cannot create file: ") + std::strerror(errno), tmp.string());
+      if (!f) throw Error(std::string("cannot create file: ") + std::strerror(errno), path);
       write(f);
       f.flush();
       if (!f) throw Error("write failed (disk full?)", path);

@@ -571,7 +571,8 @@ void write_pcd(const std::string& path, const PointCloud& cloud, PcdData data) {
   cloud.check_consistent(path);
   for (const ExtraField& e : cloud.extras) check_extra_name(e.name, cloud, path);
 
-  std::string fields = "x y z", sizes = "4 4 4", types = "F F F", counts = "1 1 1";
+  const bool wide = needs_double_xyz(cloud);
+  std::string fields = "x y z", sizes = wide ? "8 8 8" : "4 4 4", types = "F F F", counts = "1 1 1";
   auto add = [&](const std::string& name, char size, char type) {
     fields += " " + name;
     sizes += std::string(" ") + size;
@@ -600,7 +601,8 @@ void write_pcd(const std::string& path, const PointCloud& cloud, PcdData data) {
     for (std::size_t i = 0; i < n; ++i) {
       for (int a = 0; a < 3; ++a) {
         if (a) out += ' ';
-        append_num(out, static_cast<float>(cloud.xyz[i][a]));
+        if (wide) append_num(out, cloud.xyz[i][a]);
+        else append_num(out, static_cast<float>(cloud.xyz[i][a]));
       }
       auto field = [&](auto v) {
         out += ' ';
@@ -615,7 +617,10 @@ void write_pcd(const std::string& path, const PointCloud& cloud, PcdData data) {
     }
   } else {
     for (std::size_t i = 0; i < n; ++i) {
-      for (int a = 0; a < 3; ++a) append(out, static_cast<float>(cloud.xyz[i][a]));
+      for (int a = 0; a < 3; ++a) {
+        if (wide) append(out, cloud.xyz[i][a]);
+        else append(out, static_cast<float>(cloud.xyz[i][a]));
+      }
       if (cloud.has_intensity()) append(out, cloud.intensity[i]);
       if (cloud.has_time()) append(out, cloud.time[i]);
       if (cloud.has_ring()) append(out, cloud.ring[i]);

@@ -331,8 +331,7 @@ CloudFile read_ply(const std::string& path) {
 
 std::string encode_ply(const PointCloud& cloud, PlyFormat format) {
   cloud.check_consistent();
-  bool wide = false;
-  for (const auto& p : cloud.xyz) wide |= p.allFinite() && p.cwiseAbs().maxCoeff() > 1e5;
+  const bool wide = needs_double_xyz(cloud);
   const std::string xyz_type = wide ? "double" : "float";
 
   std::string out = "ply\nformat ";

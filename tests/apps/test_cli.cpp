@@ -30,7 +30,13 @@ Result run(const std::string& args) {
   return r;
 }
 
-std::string q(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+// Shell-quoted path (built in steps: g++ 12 warns falsely (-Wrestrict) on "'" + string).
+std::string q(const std::filesystem::path& p) {
+  std::string s = "'";
+  s += p.string();
+  s += '\'';
+  return s;
+}
 
 void expect_one_error_line(const Result& r) {
   ASSERT_FALSE(r.err.empty());

@@ -459,11 +459,12 @@ sylva::PointCloud full_cloud() {
   return c;
 }
 
-void expect_same_as_written(const sylva::PointCloud& in, const sylva::PointCloud& out) {
+// `wide`: xyz written as F8 (a coordinate past 1e5 m), else F4.
+void expect_same_as_written(const sylva::PointCloud& in, const sylva::PointCloud& out, bool wide) {
   ASSERT_EQ(out.size(), in.size());
   for (std::size_t i = 0; i < in.size(); ++i)
     for (int a = 0; a < 3; ++a) {
-      const double want = static_cast<float>(in.xyz[i][a]);  // written as F4
+      const double want = wide ? in.xyz[i][a] : static_cast<float>(in.xyz[i][a]);
       if (std::isnan(want))
         EXPECT_TRUE(std::isnan(out.xyz[i][a]));
       else
@@ -484,18 +485,22 @@ void expect_same_as_written(const sylva::PointCloud& in, const sylva::PointCloud
 
 TEST(PcdWrite, RoundTripAsciiAndBinary) {
   TempDir dir;
-  const sylva::PointCloud in = full_cloud();
-  for (const auto kind : {PcdData::Ascii, PcdData::Binary}) {
-    const bool ascii = kind == PcdData::Ascii;
-    SCOPED_TRACE(ascii ? "ascii" : "binary");
-    const std::string path = dir.file(ascii ? "a.pcd" : "b.pcd");
-    sylva::io::write_pcd(path, in, kind);
-    const auto f = read_pcd(path);
-    EXPECT_EQ(f.format, ascii ? "PCD 0.7 ascii" : "PCD 0.7 binary");
-    EXPECT_EQ(header_value(f, "fields"),
-              "x F4, y F4, z F4, intensity F4, time F4, ring U2, label U2, range F8, normal_0 F8");
-    EXPECT_EQ(header_value(f, "stamp"), "1700000000.1234567");
-    expect_same_as_written(in, f.cloud);
+  sylva::PointCloud small = full_cloud();
+  small.xyz[2] = {1e4 + 0.3, -1e-7, 42.0};
+  for (const bool wide : {true, false}) {
+    const sylva::PointCloud in = wide ? full_cloud() : small;
+    for (const auto kind : {PcdData::Ascii, PcdData::Binary}) {
+      const bool ascii = kind == PcdData::Ascii;
+      SCOPED_TRACE(std::string(ascii ? "ascii" : "binary") + (wide ? " F8" : " F4"));
+      const std::string path = dir.file(ascii ? "a.pcd" : "b.pcd");
+      sylva::io::write_pcd(path, in, kind);
+      const auto f = read_pcd(path);
+      EXPECT_EQ(f.format, ascii ? "PCD 0.7 ascii" : "PCD 0.7 binary");
+      const std::string xyz = wide ? "x F8, y F8, z F8" : "x F4, y F4, z F4";
+      EXPECT_EQ(header_value(f, "fields"), xyz + ", intensity F4, time F4, ring U2, label U2, range F8, normal_0 F8");
+      EXPECT_EQ(header_value(f, "stamp"), "1700000000.1234567");
+      expect_same_as_written(in, f.cloud, wide);
+    }
   }
 }
 

@@ -15,4 +15,12 @@ struct CloudFile {
   std::vector<std::pair<std::string, std::string>> header;
 };
 
+// Writers store xyz as float32 unless a coordinate exceeds 1e5 m (georeferenced
+// data), where float32 would lose the millimetres (its step at 1e6 m is 6 cm).
+inline bool needs_double_xyz(const PointCloud& cloud) {
+  for (const auto& p : cloud.xyz)
+    if (p.allFinite() && p.cwiseAbs().maxCoeff() > 1e5) return true;
+  return false;
+}
+
 }  // namespace sylva::io

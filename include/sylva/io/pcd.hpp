@@ -18,7 +18,7 @@ enum class PcdData { Ascii, Binary };
 
 CloudFile read_pcd(const std::string& path);
 CloudFile read_pcd_memory(std::string_view data, const std::string& source);
-// Writes every field of the cloud (x y z float32 ... ) atomically.
+// Writes every field of the cloud atomically (x y z float32, float64 past 1e5 m).
 void write_pcd(const std::string& path, const PointCloud& cloud, PcdData data = PcdData::Binary);
 
 }  // namespace sylva::io
