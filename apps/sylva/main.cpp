@@ -56,7 +56,9 @@ int run_convert(const ConvertArgs& a) {
 int main(int argc, char** argv) {
   CLI::App app{"sylva: LiDAR-inertial odometry and traversability mapping under forest canopy", "sylva"};
   app.set_version_flag("--version", std::string(SYLVA_VERSION));
-  app.require_subcommand(1);
+  // At most one subcommand; "none" is reported after parsing so that an unknown flag
+  // is named as such rather than as a missing subcommand.
+  app.require_subcommand(0, 1);
   bool quiet = false, progress = false;
   app.add_flag("--quiet", quiet, "No progress output");
   app.add_flag("--progress", progress, "Force progress output even when not on a terminal");
@@ -89,6 +91,10 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (app.get_subcommands().empty()) {
+    std::cerr << "sylva: error: a command is required: info or convert (run 'sylva --help')\n";
+    return 2;
+  }
   try {
     if (*info) return run_info(info_input, info_labels, info_json);
     if (*convert) return run_convert(conv);

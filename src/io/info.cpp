@@ -191,7 +191,10 @@ std::string format_info_text(const json& j) {
   if (j.contains("labels")) os << "  labels: " << j["labels"].get<std::string>() << "\n";
   if (j.contains("class_histogram")) {
     os << "  classes (" << j.value("class_field", "") << "):";
-    for (const auto& [k, v] : j["class_histogram"].items()) os << " " << k << ":" << v.dump();
+    std::vector<std::pair<long long, std::string>> classes;  // JSON keys sort as text; print by id
+    for (const auto& [k, v] : j["class_histogram"].items()) classes.push_back({std::stoll(k), v.dump()});
+    std::sort(classes.begin(), classes.end());
+    for (const auto& [k, v] : classes) os << " " << k << ":" << v;
     os << "\n";
   }
   for (const char* key : {"matrices", "calib"})
@@ -203,8 +206,10 @@ std::string format_info_text(const json& j) {
   if (j.contains("trajectory"))
     os << "  trajectory: " << j["trajectory"]["poses"].dump() << " poses, "
        << num(j["trajectory"]["path_length_m"]) << " m\n";
-  if (j.contains("header"))
-    for (const auto& kv : j["header"]) os << "  " << kv[0].get<std::string>() << ": " << kv[1].get<std::string>() << "\n";
+  if (j.contains("header") && !j["header"].empty()) {
+    os << "  header:\n";
+    for (const auto& kv : j["header"]) os << "    " << kv[0].get<std::string>() << ": " << kv[1].get<std::string>() << "\n";
+  }
   return os.str();
 }
 

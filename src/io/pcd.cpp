@@ -24,6 +24,7 @@
 #include "sylva/core/error.hpp"
 #include "sylva/core/file_util.hpp"
 #include "sylva/io/byte_reader.hpp"
+#include "sylva/io/text.hpp"
 
 namespace sylva::io {
 namespace {
@@ -63,17 +64,6 @@ std::string_view trim(std::string_view s) {
   while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
   while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
   return s;
-}
-
-void split_into(std::string_view s, std::vector<std::string_view>& out) {
-  out.clear();
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && is_space(s[i])) ++i;
-    const std::size_t start = i;
-    while (i < s.size() && !is_space(s[i])) ++i;
-    if (i > start) out.push_back(s.substr(start, i - start));
-  }
 }
 
 // The line starting at pos without its "\n" or "\r\n"; advances pos past it.
@@ -211,7 +201,7 @@ Header parse_header(std::string_view data, const std::string& src) {
       parse_comment(line, h, src);
       continue;
     }
-    split_into(line, tok);
+    split_whitespace(line, tok);
     const auto it = std::find(kKeys.begin(), kKeys.end(), tok.front());
     if (it == kKeys.end()) throw Error("unknown PCD header line " + quoted(line) + " (not a PCD file?)", src);
     const auto k = static_cast<std::size_t>(it - kKeys.begin());
@@ -330,7 +320,7 @@ void read_ascii(std::string_view data, const Header& h, std::vector<Column>& col
   while (read < h.points) {
     if (pos >= data.size())
       throw Error("ascii data has " + std::to_string(read) + " points, POINTS says " + std::to_string(h.points), src);
-    split_into(next_line(data, pos), tok);
+    split_whitespace(next_line(data, pos), tok);
     ++line_no;
     if (tok.empty()) continue;
     if (tok.size() != per_point)

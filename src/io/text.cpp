@@ -10,6 +10,12 @@ namespace sylva::io {
 
 std::vector<std::string_view> split_whitespace(std::string_view line) {
   std::vector<std::string_view> out;
+  split_whitespace(line, out);
+  return out;
+}
+
+void split_whitespace(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t i = 0;
   auto ws = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v'; };
   while (i < line.size()) {
@@ -19,7 +25,6 @@ std::vector<std::string_view> split_whitespace(std::string_view line) {
     if (j > i) out.push_back(line.substr(i, j - i));
     i = j;
   }
-  return out;
 }
 
 std::vector<std::string_view> split_lines(std::string_view text) {

@@ -20,15 +20,22 @@ void check_sorted(const Trajectory& t, const std::string& source) {
       throw Error("timestamps go backwards at pose " + std::to_string(i + 1), source);
 }
 
-}  // namespace
-
-Trajectory parse_tum(std::string_view text, const std::string& source) {
-  Trajectory t;
+// Calls record(tokens, "file:line") for each line that is not blank or a '#' comment.
+template <class Fn>
+void for_each_record(std::string_view text, const std::string& source, Fn&& record) {
   const auto lines = split_lines(text);
   for (std::size_t li = 0; li < lines.size(); ++li) {
     const auto tok = split_whitespace(lines[li]);
     if (is_comment_or_blank(tok)) continue;
-    const std::string where = source + ":" + std::to_string(li + 1);
+    record(tok, source + ":" + std::to_string(li + 1));
+  }
+}
+
+}  // namespace
+
+Trajectory parse_tum(std::string_view text, const std::string& source) {
+  Trajectory t;
+  for_each_record(text, source, [&](const std::vector<std::string_view>& tok, const std::string& where) {
     if (tok.size() != 8)
       throw Error("TUM line has " + std::to_string(tok.size()) + " values, expected 8 (t tx ty tz qx qy qz qw)",
                   where);
@@ -39,7 +46,7 @@ Trajectory parse_tum(std::string_view text, const std::string& source) {
       throw Error("quaternion norm " + std::to_string(q.norm()) + " is not 1", where);
     t.stamps.push_back(v[0]);
     t.poses.emplace_back(q, Eigen::Vector3d(v[1], v[2], v[3]));
-  }
+  });
   if (t.empty()) throw Error("trajectory holds no poses", source);
   check_sorted(t, source);
   return t;
@@ -64,11 +71,7 @@ void write_tum(const std::string& path, const Trajectory& traj) {
 
 Trajectory parse_kitti_poses(std::string_view text, const std::string& source) {
   Trajectory t;
-  const auto lines = split_lines(text);
-  for (std::size_t li = 0; li < lines.size(); ++li) {
-    const auto tok = split_whitespace(lines[li]);
-    if (is_comment_or_blank(tok)) continue;
-    const std::string where = source + ":" + std::to_string(li + 1);
+  for_each_record(text, source, [&](const std::vector<std::string_view>& tok, const std::string& where) {
     if (tok.size() != 12)
       throw Error("KITTI pose line has " + std::to_string(tok.size()) + " values, expected 12 (3x4 row-major)", where);
     Eigen::Matrix<double, 3, 4> M;
@@ -78,7 +81,7 @@ Trajectory parse_kitti_poses(std::string_view text, const std::string& source) {
       throw Error("pose rotation is not a rotation matrix", where);
     t.stamps.push_back(static_cast<double>(t.poses.size()));
     t.poses.push_back(SE3::from_matrix(M));
-  }
+  });
   if (t.empty()) throw Error("trajectory holds no poses", source);
   return t;
 }
@@ -88,14 +91,10 @@ Trajectory read_kitti_poses(const std::string& path, const std::string& times_pa
   if (times_path.empty()) return t;
   const std::string text = read_file(times_path);
   std::vector<double> stamps;
-  const auto lines = split_lines(text);
-  for (std::size_t li = 0; li < lines.size(); ++li) {
-    const auto tok = split_whitespace(lines[li]);
-    if (is_comment_or_blank(tok)) continue;
-    const std::string where = times_path + ":" + std::to_string(li + 1);
+  for_each_record(text, times_path, [&](const std::vector<std::string_view>& tok, const std::string& where) {
     if (tok.size() != 1) throw Error("times line must hold one number", where);
     stamps.push_back(parse_double(tok[0], "time", where));
-  }
+  });
   if (stamps.size() != t.size())
     throw Error("times file has " + std::to_string(stamps.size()) + " stamps for " + std::to_string(t.size()) +
                     " poses",

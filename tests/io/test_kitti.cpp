@@ -10,16 +10,7 @@ using namespace sylva;
 using namespace sylva::io;
 using sylva::testing::data;
 
-namespace {
-std::string error_of(auto&& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.message();
-  }
-  return "no error";
-}
-}  // namespace
+using sylva::testing::error_of;
 
 TEST(KittiBin, RealScanCountAndValues) {
   SYLVA_REQUIRE_DATA("kitti00/velodyne/000000.bin");
@@ -98,6 +89,13 @@ TEST(KittiCalib, RealCalibTr) {
   EXPECT_NEAR(T.rotation().determinant(), 1.0, 1e-12);
   // Velodyne x (forward) maps to camera z (forward).
   EXPECT_NEAR((T.rotation() * Eigen::Vector3d::UnitX()).z(), 1.0, 1e-3);
+}
+
+TEST(KittiCalib, TruncatedCopyOfRealCalib) {
+  SYLVA_REQUIRE_DATA("kitti00/calib.txt");
+  sylva::testing::TempDir dir;
+  const std::string cut = sylva::testing::truncated_copy(data("kitti00/calib.txt"), 40, dir, "calib.txt");
+  EXPECT_NE(error_of([&] { read_kitti_calib(cut); }).find("matrix Tr has"), std::string::npos);
 }
 
 TEST(KittiCalib, BadLines) {

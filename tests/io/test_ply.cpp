@@ -12,15 +12,7 @@ using sylva::testing::data;
 
 namespace {
 const char* kRellisPly = "rellis3d/frame000104-1581624663_170.ply";
-
-std::string error_of(auto&& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.message();
-  }
-  return "no error";
-}
+using sylva::testing::error_of;
 }  // namespace
 
 TEST(Ply, RealRellisScanKeepsTimeRingAndRange) {

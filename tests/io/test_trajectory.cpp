@@ -8,16 +8,7 @@ using namespace sylva;
 using namespace sylva::io;
 using sylva::testing::data;
 
-namespace {
-std::string error_of(auto&& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.message();
-  }
-  return "no error";
-}
-}  // namespace
+using sylva::testing::error_of;
 
 TEST(Trajectory, RealKittiGroundTruth) {
   SYLVA_REQUIRE_DATA("trajectories/KITTI_00_gt.txt");
@@ -54,6 +45,17 @@ TEST(Trajectory, TumAndKittiRoundTrip) {
     EXPECT_LT((a.poses[i].matrix() - t.poses[i].matrix()).cwiseAbs().maxCoeff(), 1e-7);
     EXPECT_LT((b.poses[i].matrix() - t.poses[i].matrix()).cwiseAbs().maxCoeff(), 1e-7);
   }
+}
+
+TEST(Trajectory, TruncatedCopiesOfRealFiles) {
+  SYLVA_REQUIRE_DATA("trajectories/KITTI_00_gt.txt");
+  sylva::testing::TempDir dir;
+  // Cut in the middle of a line: the last line has too few values, named by line number.
+  const std::string kitti = sylva::testing::truncated_copy(data("trajectories/KITTI_00_gt.txt"), 1000, dir, "gt.txt");
+  EXPECT_NE(error_of([&] { read_kitti_poses(kitti); }).find("expected 12 (3x4 row-major) (" + kitti + ":"),
+            std::string::npos);
+  const std::string tum = sylva::testing::truncated_copy(data("trajectories/fr2_desk_ORB.txt"), 1000, dir, "orb.txt");
+  EXPECT_NE(error_of([&] { read_tum(tum); }).find("expected 8"), std::string::npos);
 }
 
 TEST(Trajectory, BadInput) {

@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sylva/core/error.hpp"
+
 namespace sylva::testing {
 
 // ../shared/data (or $SYLVA_DATA_DIR). Tests that need it call SYLVA_REQUIRE_DATA.
@@ -64,6 +66,17 @@ inline std::string truncated_copy(const std::filesystem::path& src, std::size_t 
   const std::string out = dir.file(name);
   spit(out, bytes);
   return out;
+}
+
+// The message of the sylva::Error that fn throws, or "no error".
+template <class Fn>
+std::string error_of(Fn&& fn) {
+  try {
+    fn();
+  } catch (const sylva::Error& e) {
+    return e.message();
+  }
+  return "no error";
 }
 
 }  // namespace sylva::testing

@@ -8,6 +8,8 @@ namespace sylva::io {
 
 // Whitespace-separated tokens of one line.
 std::vector<std::string_view> split_whitespace(std::string_view line);
+// Same into `out` (cleared first), reusing its storage in per-line loops.
+void split_whitespace(std::string_view line, std::vector<std::string_view>& out);
 // Lines without their '\n' / "\r\n"; the last line may lack a newline.
 std::vector<std::string_view> split_lines(std::string_view text);
 // Parses the whole token as a number ("nan"/"inf" accepted); throws sylva::Error
