@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "sylva/core/allocator.hpp"
 #include "sylva/core/error.hpp"
 #include "sylva/io/cloud_io.hpp"
 #include "sylva/io/info.hpp"
@@ -54,6 +55,7 @@ int run_convert(const ConvertArgs& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sylva::keep_freed_memory_in_heap();
   CLI::App app{"sylva: LiDAR-inertial odometry and traversability mapping under forest canopy", "sylva"};
   app.set_version_flag("--version", std::string(SYLVA_VERSION));
   // At most one subcommand; "none" is reported after parsing so that an unknown flag

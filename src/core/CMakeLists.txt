@@ -1,4 +1,5 @@
 add_library(sylva_core
+  allocator.cpp
   config.cpp
   lie.cpp
   point_cloud.cpp
