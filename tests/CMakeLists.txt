@@ -11,7 +11,8 @@ function(sylva_add_test name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE sylva_testing ${ARGN})
   add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
-  set_tests_properties(${name} PROPERTIES TIMEOUT 300)
+  # A test whose shared data is absent reports "Skipped", not "Passed".
+  set_tests_properties(${name} PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()
 
 sylva_add_test(test_lie core/test_lie.cpp sylva_core)
