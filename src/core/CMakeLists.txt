@@ -1,5 +1,6 @@
 add_library(sylva_core
   allocator.cpp
+  classes.cpp
   config.cpp
   lie.cpp
   point_cloud.cpp

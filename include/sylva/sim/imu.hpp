@@ -1,0 +1,38 @@
+#pragma once
+// IMU model (D4.4 eq. 1-5): specific force and angular rate of the true motion at
+// the IMU's mounting point (lever arm included), plus white noise and bias random walk.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sylva/core/lie.hpp"
+#include "sylva/sim/trajectory.hpp"
+
+namespace sylva::sim {
+
+// Continuous-time noise parameters of a typical MEMS IMU (defaults: Bosch BMI085-class,
+// as in the Ouster OS1's internal IMU; see docs/formats.md).
+struct ImuNoise {
+  double gyro_noise_density = 2.4e-4;   // rad/s/sqrt(Hz)
+  double accel_noise_density = 1.9e-3;  // m/s^2/sqrt(Hz)
+  double gyro_bias_random_walk = 2.0e-5;   // rad/s^2/sqrt(Hz)
+  double accel_bias_random_walk = 3.0e-4;  // m/s^3/sqrt(Hz)
+  double gyro_bias_initial_std = 1.0e-3;   // rad/s
+  double accel_bias_initial_std = 2.0e-2;  // m/s^2
+  static ImuNoise none() { return {0, 0, 0, 0, 0, 0}; }
+};
+
+struct ImuSample {
+  double t = 0.0;
+  Eigen::Vector3d acc = Eigen::Vector3d::Zero();   // specific force, IMU frame, m/s^2 (+9.81 z at rest, level)
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();  // angular rate, IMU frame, rad/s
+};
+
+constexpr double kGravity = 9.81;  // g^N = (0, 0, -kGravity)
+
+// Samples at t0, t0 + 1/rate, ... < t1. T_base_imu is the IMU pose in the base frame.
+std::vector<ImuSample> simulate_imu(const PlatformTrajectory& traj, const SE3& T_base_imu, double rate_hz,
+                                    const ImuNoise& noise, std::uint64_t seed, double t0, double t1);
+
+}  // namespace sylva::sim
