@@ -1,3 +1,9 @@
-add_executable(sylva_bench bench_main.cpp bench_core.cpp bench_io.cpp)
-target_link_libraries(sylva_bench PRIVATE sylva_io benchmark::benchmark)
+add_executable(sylva_bench bench_main.cpp bench_core.cpp bench_io.cpp bench_sim.cpp)
+target_link_libraries(sylva_bench PRIVATE sylva_io sylva_sim benchmark::benchmark)
 target_compile_definitions(sylva_bench PRIVATE SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}")
+
+# Side-by-side figures of a simulated scan and the real RELLIS-3D scan (docs/RESULTS.md).
+add_executable(sylva_compare_real compare_real.cpp)
+target_link_libraries(sylva_compare_real PRIVATE sylva_io)
+target_compile_definitions(sylva_compare_real PRIVATE SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}"
+                                                      SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

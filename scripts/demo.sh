@@ -1,24 +1,28 @@
 #!/usr/bin/env bash
-# make demo: until the forest simulator lands (issue 3) this shows what sylva reads
-# from the real recordings in ../shared/data, and writes converted copies to demo-out/.
+# make demo: simulates a short under-canopy backpack sequence, shows what it holds,
+# then shows what sylva reads from the real recordings in ../shared/data.
+# (The full pipeline -- odometry, traversability, maps -- joins here as it lands.)
 set -euo pipefail
 SYLVA=${1:-build/sylva}
 DATA=${2:-../shared/data}
 OUT=demo-out
-if [ ! -d "$DATA" ]; then
-  echo "sylva demo: the real data folder $DATA is missing" >&2
-  exit 1
-fi
 mkdir -p "$OUT"
-echo "== a forest plot (airborne LAS) =="
+echo "== 1. simulate a forest: backpack with a Hesai XT32, 60 scans (6 s), camera on =="
+"$SYLVA" simulate --preset backpack-forest --frames 60 --seed 1 --camera --out "$OUT/backpack-forest"
+"$SYLVA" info "$OUT/backpack-forest"
+echo
+if [ ! -d "$DATA" ]; then
+  echo "sylva demo: real data folder $DATA not found; skipping the real-data part"
+  exit 0
+fi
+echo "== 2. real recordings: a forest plot (airborne LAS) =="
 "$SYLVA" info "$DATA/forest/lidR_MixedConifer.las"
 echo
-echo "== a KITTI scan with its SemanticKITTI labels =="
+echo "== 3. a KITTI scan with its SemanticKITTI labels =="
 "$SYLVA" info "$DATA/kitti00/velodyne/000000.bin"
 echo
-echo "== a RELLIS-3D Ouster scan with per-point time and ring =="
+echo "== 4. a RELLIS-3D Ouster scan with per-point time and ring =="
 "$SYLVA" info "$DATA/rellis3d/frame000104-1581624663_170.ply"
 "$SYLVA" convert "$DATA/rellis3d/frame000104-1581624663_170.ply" "$OUT/rellis_000104.pcd"
-"$SYLVA" convert "$DATA/forest/TreeLS_pine_plot.las" "$OUT/pine_plot.ply"
 echo
-echo "sylva demo: wrote $OUT/rellis_000104.pcd and $OUT/pine_plot.ply"
+echo "sylva demo: outputs in $OUT/ (simulated sequence: $OUT/backpack-forest, see docs/formats.md)"

@@ -2,6 +2,7 @@
 // Exit codes (docs/ARCHITECTURE.md): 0 success, 1 runtime error, 2 usage error;
 // every error is one line `sylva: error: <what> (<context>)` on stderr.
 #include <cstdio>
+#include <unistd.h>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -16,6 +17,8 @@
 #include "sylva/io/pcd.hpp"
 #include "sylva/io/ply.hpp"
 #include "sylva/io/trajectory.hpp"
+#include "sylva/sim/lidar.hpp"
+#include "sylva/sim/sequence.hpp"
 
 namespace {
 
@@ -52,6 +55,21 @@ int run_convert(const ConvertArgs& a) {
   return 0;
 }
 
+int run_simulate(const sylva::sim::SimulateOptions& opt, bool show_progress) {
+  const auto progress = [&](int k, int n) {
+    if (!show_progress) return;
+    std::fprintf(stderr, "\rsimulate: frame %d/%d", k, n);
+    if (k == n) std::fprintf(stderr, "\n");
+  };
+  const sylva::sim::SimulateSummary s = sylva::sim::simulate_sequence(opt, progress);
+  std::printf("sylva simulate: %s, %d frames (%.1f s, %.1f m), %zu points, %zu IMU samples, %zu images -> %s\n",
+              opt.preset.c_str(), s.frames, s.duration_s, s.path_length_m, s.points, s.imu_samples, s.images,
+              opt.out.c_str());
+  std::printf("  time: world %.2f s, lidar %.2f s (%.1f scans/s), camera %.2f s, total %.2f s\n", s.world_s, s.lidar_s,
+              s.lidar_s > 0 ? s.frames / s.lidar_s : 0.0, s.camera_s, s.total_s);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,6 +98,18 @@ int main(int argc, char** argv) {
   convert->add_flag("--ascii", conv.ascii, "Write ascii PLY/PCD instead of binary");
   convert->add_option("--format", conv.format, "Trajectory output format")->check(CLI::IsMember({"tum", "kitti"}));
 
+  sylva::sim::SimulateOptions sim;
+  CLI::App* simulate = app.add_subcommand("simulate", "Simulate a forest sequence with ground truth (docs/formats.md)");
+  simulate->add_option("--preset", sim.preset, "Platform and world")
+      ->check(CLI::IsMember(sylva::sim::preset_names()))
+      ->capture_default_str();
+  simulate->add_option("--frames", sim.frames, "LiDAR scans to simulate")->check(CLI::Range(1, 1000000))->capture_default_str();
+  simulate->add_option("--seed", sim.seed, "World and noise seed")->capture_default_str();
+  simulate->add_option("--out", sim.out, "Output sequence directory")->required();
+  simulate->add_flag("--camera", sim.camera, "Also render camera images and class images");
+  simulate->add_option("--lidar", sim.lidar, "Override the preset's LiDAR model")
+      ->check(CLI::IsMember(sylva::sim::lidar_model_names()));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -94,12 +124,13 @@ int main(int argc, char** argv) {
   }
 
   if (app.get_subcommands().empty()) {
-    std::cerr << "sylva: error: a command is required: info or convert (run 'sylva --help')\n";
+    std::cerr << "sylva: error: a command is required: info, convert or simulate (run 'sylva --help')\n";
     return 2;
   }
   try {
     if (*info) return run_info(info_input, info_labels, info_json);
     if (*convert) return run_convert(conv);
+    if (*simulate) return run_simulate(sim, !quiet && (progress || isatty(2)));
   } catch (const sylva::Error& e) {
     std::cerr << "sylva: error: " << e.message() << "\n";
     return 1;

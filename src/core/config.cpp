@@ -1,6 +1,7 @@
 #include "sylva/core/config.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -115,6 +116,26 @@ long long to_integer(const ConfigNode& n, const std::string& key, const std::str
     if (end == s.c_str() + s.size() && errno == 0) return v;
   }
   fail("'" + key + "' expects an integer, got '" + n.scalar + "'", n, where);
+}
+
+std::string format_double(double v) {
+  if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
+  if (std::isnan(v)) return ".nan";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
+  // Keep it a YAML float, not an int, so the type shows in the file.
+  if (s.find_first_of(".eE") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
 }
 
 }  // namespace config_detail

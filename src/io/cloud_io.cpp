@@ -26,6 +26,7 @@ const char* to_string(FileKind k) {
     case FileKind::KittiTimes: return "kitti-times";
     case FileKind::TumTrajectory: return "tum-trajectory";
     case FileKind::KittiSequence: return "kitti-sequence";
+    case FileKind::SylvaSequence: return "sylva-sequence";
     case FileKind::Unknown: return "unknown";
   }
   return "unknown";
@@ -67,8 +68,10 @@ FileKind detect_text(const std::string& path) {
 FileKind detect_kind(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error("no such file or directory", path);
-  if (fs::is_directory(path, ec))
+  if (fs::is_directory(path, ec)) {
+    if (fs::is_regular_file(fs::path(path) / "sequence.yaml", ec)) return FileKind::SylvaSequence;
     return fs::is_directory(fs::path(path) / "velodyne", ec) ? FileKind::KittiSequence : FileKind::Unknown;
+  }
   const std::string head = head_of(path, 16);
   if (head.rfind("ply\n", 0) == 0 || head.rfind("ply\r\n", 0) == 0) return FileKind::Ply;
   if (head.rfind("LASF", 0) == 0) return FileKind::Las;

@@ -9,6 +9,7 @@
 #include "sylva/core/error.hpp"
 #include "sylva/io/cloud_io.hpp"
 #include "sylva/io/kitti.hpp"
+#include "sylva/io/sequence.hpp"
 #include "sylva/io/trajectory.hpp"
 
 namespace sylva::io {
@@ -97,6 +98,57 @@ std::size_t count_files(const fs::path& dir, const std::string& ext) {
   return n;
 }
 
+json describe_sylva_sequence(const std::string& path) {
+  const fs::path dir(path);
+  const SequenceMeta meta = read_sequence_meta(path);
+  json j;
+  j["format"] = "sylva sequence v" + std::to_string(meta.version);
+  j["preset"] = meta.preset;
+  j["seed"] = meta.seed;
+  j["lidar"] = {{"model", meta.lidar.model}, {"rate_hz", meta.lidar.rate_hz}, {"rings", meta.lidar.rings}};
+  // Counts come from the files, not from the metadata, so a damaged sequence shows.
+  const std::size_t scans = count_files(dir / "scans", ".ply");
+  j["scans"] = scans;
+  if (scans != std::size_t(meta.frames))
+    throw Error("sequence.yaml says " + std::to_string(meta.frames) + " frames but scans/ holds " +
+                    std::to_string(scans),
+                path);
+  std::map<long long, std::size_t> classes;
+  std::size_t points = 0;
+  double t_first = 0.0, t_last = 0.0;
+  for (int k = 0; k < meta.frames; ++k) {
+    const PointCloud c = read_sequence_scan(path, k).cloud;
+    points += c.size();
+    for (auto l : c.label) ++classes[l];
+    if (k == 0) t_first = c.stamp;
+    t_last = c.stamp + 1.0 / meta.lidar.rate_hz;
+  }
+  j["points"] = points;
+  j["duration_s"] = t_last - t_first;
+  j["class_field"] = "label";
+  json hist = json::object();
+  for (const auto& [k, n] : classes) hist[std::to_string(k)] = n;
+  j["class_histogram"] = hist;
+  const std::vector<ImuSample> imu = read_imu_csv((dir / "imu.csv").string());
+  j["imu"] = {{"samples", imu.size()},
+              {"rate_hz_declared", meta.imu.rate_hz},
+              {"rate_hz_measured", imu.size() > 1 ? double(imu.size() - 1) / (imu.back().t - imu.front().t) : 0.0}};
+  std::size_t images = 0, label_images = 0;
+  std::error_code ec;
+  if (fs::is_directory(dir / "camera", ec))
+    for (const auto& e : fs::directory_iterator(dir / "camera", ec))
+      if (e.path().extension() == ".png")
+        (e.path().stem().string().ends_with("_label") ? label_images : images) += 1;
+  j["camera"] = {{"enabled", meta.camera.enabled}, {"images", images}, {"label_images", label_images}};
+  j["ground_truth"] = json::object();
+  for (const char* f : {"gt/poses_imu.tum", "gt/poses_scan_end.tum", "gt/footprint.csv", "gt/elevation.npy",
+                        "gt/traversable.npy"})
+    j["ground_truth"][f] = fs::exists(dir / f, ec);
+  if (fs::exists(dir / "gt/poses_scan_end.tum", ec))
+    j["trajectory"] = describe_trajectory(read_tum((dir / "gt/poses_scan_end.tum").string()));
+  return j;
+}
+
 }  // namespace
 
 json describe(const std::string& path, const InfoOptions& opt) {
@@ -152,6 +204,7 @@ json describe(const std::string& path, const InfoOptions& opt) {
       }
       break;
     }
+    case FileKind::SylvaSequence: j = describe_sylva_sequence(path); break;
     case FileKind::Unknown:
       throw Error(fs::is_directory(path) ? "directory is not a sequence sylva reads (no velodyne/)"
                                          : "unknown file format",
@@ -171,7 +224,7 @@ std::string format_info_text(const json& j) {
     return s.str();
   };
   os << j.value("path", "") << ": " << j.value("format", "") << "\n";
-  for (const char* key : {"points", "scans", "label_files", "poses", "non_finite_points", "zero_points"})
+  for (const char* key : {"preset", "points", "scans", "label_files", "poses", "non_finite_points", "zero_points"})
     if (j.contains(key)) os << "  " << key << ": " << j[key].dump() << "\n";
   if (j.contains("fields")) {
     os << "  fields:";
@@ -186,6 +239,11 @@ std::string format_info_text(const json& j) {
   if (j.contains("time"))
     os << "  time: stamp " << num(j["time"]["stamp"]) << " s, " << num(j["time"]["min_s"]) << " .. "
        << num(j["time"]["max_s"]) << " s\n";
+  if (j.contains("imu"))
+    os << "  imu: " << j["imu"]["samples"].dump() << " samples at " << num(j["imu"]["rate_hz_measured"]) << " Hz\n";
+  if (j.contains("camera") && j["camera"].is_object())
+    os << "  camera: " << j["camera"]["images"].dump() << " images, " << j["camera"]["label_images"].dump()
+       << " label images\n";
   if (j.contains("duration_s")) os << "  duration: " << num(j["duration_s"]) << " s\n";
   if (j.contains("path_length_m")) os << "  path length: " << num(j["path_length_m"]) << " m\n";
   if (j.contains("labels")) os << "  labels: " << j["labels"].get<std::string>() << "\n";

@@ -329,7 +329,11 @@ CloudFile read_ply(const std::string& path) {
   return read_ply_memory(data, path);
 }
 
-std::string encode_ply(const PointCloud& cloud, PlyFormat format) {
+std::string encode_ply(const PointCloud& cloud, PlyFormat format, PlyTime time) {
+  const bool ns = time == PlyTime::Nanoseconds;
+  if (ns)
+    for (float t : cloud.time)
+      if (!(t >= 0.0f && t < 4.29f)) throw Error("PLY 't' in ns needs times in [0, 4.29) s after the stamp");
   cloud.check_consistent();
   const bool wide = needs_double_xyz(cloud);
   const std::string xyz_type = wide ? "double" : "float";
@@ -345,7 +349,7 @@ std::string encode_ply(const PointCloud& cloud, PlyFormat format) {
   out += "element vertex " + std::to_string(cloud.size()) + "\n";
   out += "property " + xyz_type + " x\nproperty " + xyz_type + " y\nproperty " + xyz_type + " z\n";
   if (cloud.has_intensity()) out += "property float intensity\n";
-  if (cloud.has_time()) out += "property double time\n";
+  if (cloud.has_time()) out += ns ? "property uint t\n" : "property double time\n";
   if (cloud.has_ring()) out += "property ushort ring\n";
   if (cloud.has_label()) out += "property ushort label\n";
   for (const auto& e : cloud.extras) out += "property double " + e.name + "\n";
@@ -369,7 +373,7 @@ std::string encode_ply(const PointCloud& cloud, PlyFormat format) {
       put_text(cloud.xyz[i].z(), !more, xyz_digits);
       std::vector<std::pair<double, int>> rest;
       if (cloud.has_intensity()) rest.push_back({cloud.intensity[i], 9});
-      if (cloud.has_time()) rest.push_back({cloud.time[i], 17});
+      if (cloud.has_time()) rest.push_back({ns ? std::round(double(cloud.time[i]) * 1e9) : cloud.time[i], 17});
       if (cloud.has_ring()) rest.push_back({cloud.ring[i], 6});
       if (cloud.has_label()) rest.push_back({cloud.label[i], 6});
       for (const auto& e : cloud.extras) rest.push_back({e.values[i], 17});
@@ -380,7 +384,10 @@ std::string encode_ply(const PointCloud& cloud, PlyFormat format) {
         else append(out, static_cast<float>(cloud.xyz[i][k]), en);
       }
       if (cloud.has_intensity()) append(out, cloud.intensity[i], en);
-      if (cloud.has_time()) append(out, static_cast<double>(cloud.time[i]), en);
+      if (cloud.has_time()) {
+        if (ns) append(out, static_cast<std::uint32_t>(std::llround(double(cloud.time[i]) * 1e9)), en);
+        else append(out, static_cast<double>(cloud.time[i]), en);
+      }
       if (cloud.has_ring()) append(out, cloud.ring[i], en);
       if (cloud.has_label()) append(out, cloud.label[i], en);
       for (const auto& e : cloud.extras) append(out, e.values[i], en);
@@ -389,8 +396,8 @@ std::string encode_ply(const PointCloud& cloud, PlyFormat format) {
   return out;
 }
 
-void write_ply(const std::string& path, const PointCloud& cloud, PlyFormat format) {
-  write_file_atomic(path, encode_ply(cloud, format));
+void write_ply(const std::string& path, const PointCloud& cloud, PlyFormat format, PlyTime time) {
+  write_file_atomic(path, encode_ply(cloud, format, time));
 }
 
 }  // namespace sylva::io

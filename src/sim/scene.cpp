@@ -12,7 +12,8 @@ namespace sylva::sim {
 
 struct Scene::Impl {
   RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
+  RTCScene scene = nullptr;    // static geometry, built once
+  RTCScene dynamic = nullptr;  // people instances only: re-committed per time, cheap
   // Class of every primitive, per Embree geometry id (instances: the person's geometry).
   std::vector<std::vector<std::uint16_t>> labels;
   struct Person {
@@ -26,6 +27,7 @@ struct Scene::Impl {
 
   ~Impl() {
     for (auto& p : people) rtcReleaseScene(p.local);
+    if (dynamic) rtcReleaseScene(dynamic);
     if (scene) rtcReleaseScene(scene);
     if (device) rtcReleaseDevice(device);
   }
@@ -117,10 +119,13 @@ void put(std::vector<std::vector<std::uint16_t>>& table, unsigned id, std::vecto
 
 Scene::Scene(const World& world) : world_(world), impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  m.device = rtcNewDevice("threads=1");  // callers parallelise over rays; no Embree thread pool
+  // Default threading: "threads=1" would install a process-wide TBB limit of one thread.
+  m.device = rtcNewDevice(nullptr);
   if (!m.device) throw Error("Embree: cannot create device");
   m.scene = rtcNewScene(m.device);
   rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_HIGH);
+  // Watertight terrain: without it rays slip between adjacent heightfield triangles.
+  rtcSetSceneFlags(m.scene, RTC_SCENE_FLAG_ROBUST);
 
   // Terrain: two triangles per heightfield cell, class ground.
   const Heightfield& hf = world.terrain;
@@ -159,7 +164,11 @@ Scene::Scene(const World& world) : world_(world), impl_(std::make_unique<Impl>()
                                   std::vector<std::uint16_t>(mesh.triangles.size(), mesh.label));
     put(m.labels, gid, std::move(labels));
   }
-  // People: their own scene of cones, instanced with a transform per time.
+  rtcCommitScene(m.scene);
+  if (rtcGetDeviceError(m.device) != RTC_ERROR_NONE) embree_fail(m.device, "building the scene");
+  // People: their own scene of cones, instanced with a transform per time into a small
+  // scene of their own, so moving them never rebuilds the static BVH.
+  if (!world.people.empty()) m.dynamic = rtcNewScene(m.device);
   for (const WalkingPerson& person : world.people) {
     Impl::Person p;
     p.local = rtcNewScene(m.device);
@@ -172,7 +181,7 @@ Scene::Scene(const World& world) : world_(world), impl_(std::make_unique<Impl>()
     const Eigen::Matrix4f I = Eigen::Matrix4f::Identity();
     rtcSetGeometryTransform(p.instance, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, I.data());
     rtcCommitGeometry(p.instance);
-    p.instance_id = rtcAttachGeometry(m.scene, p.instance);
+    p.instance_id = rtcAttachGeometry(m.dynamic, p.instance);
     rtcReleaseGeometry(p.instance);
     m.people.push_back(std::move(p));
   }
@@ -190,8 +199,8 @@ void Scene::set_time(double t) {
     rtcSetGeometryTransform(m.people[i].instance, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, T.data());
     rtcCommitGeometry(m.people[i].instance);
   }
-  rtcCommitScene(m.scene);
-  if (rtcGetDeviceError(m.device) != RTC_ERROR_NONE) embree_fail(m.device, "building the scene");
+  if (m.dynamic) rtcCommitScene(m.dynamic);
+  if (rtcGetDeviceError(m.device) != RTC_ERROR_NONE) embree_fail(m.device, "moving dynamic objects");
 }
 
 Hit Scene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double max_range) const {
@@ -210,6 +219,15 @@ Hit Scene::intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direc
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
   rtcIntersect1(m.scene, &ctx, &rh);
+  if (m.dynamic) {
+    // A person in front of the static hit wins (tfar is already the static hit's range).
+    RTCRayHit dh = rh;
+    dh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    dh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcInitIntersectContext(&ctx);
+    rtcIntersect1(m.dynamic, &ctx, &dh);
+    if (dh.hit.geomID != RTC_INVALID_GEOMETRY_ID) rh = dh;
+  }
   Hit h;
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return h;
   h.hit = true;

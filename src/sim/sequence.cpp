@@ -1,1 +1,326 @@
-// being written
+#include "sylva/sim/sequence.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include "sylva/core/error.hpp"
+#include "sylva/core/file_util.hpp"
+#include "sylva/io/image.hpp"
+#include "sylva/io/sequence.hpp"
+#include "sylva/io/trajectory.hpp"
+#include "sylva/sim/lidar.hpp"
+#include "sylva/sim/scene.hpp"
+
+namespace sylva::sim {
+namespace fs = std::filesystem;
+
+namespace {
+
+SE3 pose(double x, double y, double z, double roll = 0, double pitch = 0, double yaw = 0) {
+  const Eigen::Quaterniond q = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
+  return SE3(q, Eigen::Vector3d(x, y, z));
+}
+
+// Camera optical frame (z forward, x right, y down) looking along base +x, pitched down.
+SE3 forward_camera(double x, double y, double z, double pitch_down) {
+  Eigen::Matrix3d R;
+  R << 0, 0, 1, -1, 0, 0, 0, -1, 0;  // columns: optical x,y,z in base coordinates
+  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(pitch_down, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  return SE3(SO3::from_matrix(tilt * R), Eigen::Vector3d(x, y, z));
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::uint64_t mix(std::uint64_t a, std::uint64_t b) {  // splitmix64 of a combined key
+  std::uint64_t z = a * 0x9e3779b97f4a7c15ull + b + 0x632be59bd9b4e019ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
+// Non-traversable cells: rigid things within robot height (stems, low branches, rocks,
+// logs, shrubs). Grass and branches above the robot are traversable (Overcoming Nature §IV-F).
+std::vector<std::uint8_t> traversable_mask(const World& w, const io::RasterMeta& r, double robot_height) {
+  std::vector<std::uint8_t> mask(std::size_t(r.rows) * r.cols, 1);
+  auto stamp_disc = [&](double cx, double cy, double radius) {
+    const int c0 = int(std::floor((cx - radius - r.origin_x) / r.resolution));
+    const int c1 = int(std::floor((cx + radius - r.origin_x) / r.resolution));
+    const int r0 = int(std::floor((cy - radius - r.origin_y) / r.resolution));
+    const int r1 = int(std::floor((cy + radius - r.origin_y) / r.resolution));
+    for (int row = std::max(r0, 0); row <= std::min(r1, r.rows - 1); ++row)
+      for (int col = std::max(c0, 0); col <= std::min(c1, r.cols - 1); ++col) {
+        const double x = r.origin_x + (col + 0.5) * r.resolution, y = r.origin_y + (row + 0.5) * r.resolution;
+        if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= radius * radius + 0.25 * r.resolution * r.resolution)
+          mask[std::size_t(row) * r.cols + col] = 0;
+      }
+  };
+  auto low = [&](const Eigen::Vector3f& p) { return p.z() - w.terrain.height(p.x(), p.y()) < robot_height; };
+  for (const Cone& c : w.cones) {
+    const auto l = c.label;
+    if (l != id(SemanticClass::Stem) && l != id(SemanticClass::Deadwood) && l != id(SemanticClass::Rock)) continue;
+    if (!low(c.p0) && !low(c.p1)) continue;
+    const double len = (c.p1 - c.p0).head<2>().norm();
+    const int steps = std::max(1, int(std::ceil(len / (0.5 * r.resolution))));
+    for (int s = 0; s <= steps; ++s) {
+      const double a = double(s) / steps;
+      const Eigen::Vector3f p = c.p0 + float(a) * (c.p1 - c.p0);
+      if (low(p)) stamp_disc(p.x(), p.y(), c.r0 + a * (c.r1 - c.r0));
+    }
+  }
+  for (const Disc& d : w.discs)
+    if (d.label == id(SemanticClass::Shrub) && low(d.center)) stamp_disc(d.center.x(), d.center.y(), d.radius);
+  for (const Sphere& s : w.spheres)
+    if ((s.label == id(SemanticClass::Rock) || s.label == id(SemanticClass::Shrub)) && low(s.center))
+      stamp_disc(s.center.x(), s.center.y(), s.radius);
+  for (const Mesh& m : w.meshes) {
+    if (m.label != id(SemanticClass::Rock) || m.vertices.empty()) continue;
+    Eigen::Vector3f lo = m.vertices[0], hi = m.vertices[0];
+    for (const auto& v : m.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    const Eigen::Vector3f c = 0.5f * (lo + hi);
+    stamp_disc(c.x(), c.y(), 0.5 * std::max(hi.x() - lo.x(), hi.y() - lo.y()));
+  }
+  return mask;
+}
+
+void write_tum_lines(const std::string& path, const std::vector<double>& t, const std::vector<SE3>& poses) {
+  io::Trajectory traj;
+  traj.stamps = t;
+  traj.poses = poses;
+  io::write_tum(path, traj);
+}
+
+}  // namespace
+
+Preset preset(const std::string& name) {
+  Preset p;
+  p.name = name;
+  if (name == "backpack-forest") {
+    // Walking operator with a Hesai XT32 on a backpack (D4.4 Frontier): bobbing gait, fast yaw.
+    p.platform = Platform::Backpack;
+    p.world.stems_per_ha = 800;
+    p.world.shrubs_per_ha = 500;
+    p.world.grass_cover = 0.3;
+    p.trajectory.speed_mps = 1.2;
+    p.trajectory.base_height_m = 1.5;
+    p.trajectory.bob_amplitude_m = 0.03;
+    p.trajectory.bob_frequency_hz = 1.8;
+    p.trajectory.yaw_sway_amplitude_rad = 0.08;
+    p.trajectory.yaw_sway_frequency_hz = 0.9;
+    p.trajectory.max_yaw_rate = 1.5;
+    p.lidar = "xt32";
+    p.imu_rate_hz = 400.0;
+    p.T_base_lidar = pose(0.0, 0.0, 0.35, 0.0, 0.0, 0.0);
+    p.T_base_imu = pose(-0.05, 0.02, 0.25, 0.0, 0.0, 0.0);
+    p.T_base_camera = forward_camera(0.1, 0.0, 0.2, 0.25);
+    p.robot_height_m = 1.9;
+    p.footprint_length_m = 0.5;
+    p.footprint_width_m = 0.5;
+  } else if (name == "ugv-trail") {
+    // Wheeled robot on a trail with grass, bushes and overhanging branches (Overcoming Nature Warthog):
+    // Ouster OS1-64 on a mast, front camera.
+    p.platform = Platform::Ugv;
+    p.world.stems_per_ha = 450;
+    p.world.shrubs_per_ha = 600;
+    p.world.grass_cover = 0.5;
+    p.world.overhanging_branches_per_100m = 12;
+    p.world.walking_person = true;
+    p.trajectory.speed_mps = 1.5;
+    p.trajectory.base_height_m = 0.3;
+    p.trajectory.max_yaw_rate = 0.6;
+    p.lidar = "os1-64";
+    p.imu_rate_hz = 400.0;
+    p.T_base_lidar = pose(0.25, 0.0, 0.75, 0.0, 0.0, 0.0);
+    p.T_base_imu = pose(0.05, -0.03, 0.15, 0.0, 0.0, 0.0);
+    p.T_base_camera = forward_camera(0.55, 0.0, 0.55, 0.15);
+    p.robot_height_m = 1.1;
+    p.footprint_length_m = 1.5;
+    p.footprint_width_m = 1.2;
+  } else if (name == "harvester") {
+    // Slow heavy forestry machine, OS1-128 mounted high on the cabin.
+    p.platform = Platform::Harvester;
+    p.world.stems_per_ha = 1000;
+    p.world.trail_width_m = 4.5;
+    p.trajectory.speed_mps = 0.6;
+    p.trajectory.base_height_m = 0.8;
+    p.trajectory.max_yaw_rate = 0.3;
+    p.lidar = "os1-128";
+    p.imu_rate_hz = 200.0;
+    p.T_base_lidar = pose(0.5, 0.0, 3.2, 0.0, 0.0, 0.0);
+    p.T_base_imu = pose(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
+    p.T_base_camera = forward_camera(1.0, 0.0, 2.8, 0.3);
+    p.robot_height_m = 3.5;
+    p.footprint_length_m = 7.0;
+    p.footprint_width_m = 2.8;
+  } else {
+    std::string names;
+    for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
+    throw Error("unknown preset '" + name + "' (presets: " + names + ")");
+  }
+  return p;
+}
+
+std::vector<std::string> preset_names() { return {"backpack-forest", "ugv-trail", "harvester"}; }
+
+SimulateSummary simulate_sequence(const SimulateOptions& opt, const std::function<void(int, int)>& progress) {
+  const auto t_total = std::chrono::steady_clock::now();
+  if (opt.out.empty()) throw Error("simulate needs an output directory");
+  if (opt.frames <= 0) throw Error("frames must be positive, got " + std::to_string(opt.frames));
+  Preset p = preset(opt.preset);
+  const LidarModel lidar = lidar_model(opt.lidar.empty() ? p.lidar : opt.lidar);
+  p.world.seed = opt.seed;
+
+  SimulateSummary sum;
+  auto t0 = std::chrono::steady_clock::now();
+  const World world = generate_world(p.world);
+  Scene scene(world);
+  const double period = 1.0 / lidar.rate_hz;
+  const double duration = opt.frames * period;
+  const PlatformTrajectory traj = PlatformTrajectory::plan(world, p.platform, p.trajectory, duration + 1.0, opt.seed);
+  sum.world_s = seconds_since(t0);
+
+  // Everything goes into a sibling temp directory that is renamed into place at the end.
+  const fs::path out(opt.out);
+  const fs::path tmp = out.parent_path() / ("." + out.filename().string() + ".partial");
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp / "scans", ec);
+  fs::create_directories(tmp / "gt", ec);
+  if (opt.camera) fs::create_directories(tmp / "camera", ec);
+  if (ec) throw Error("cannot create output directory: " + ec.message(), tmp.string());
+  const std::string dir = tmp.string();
+
+  try {
+    // IMU over the whole sequence, one sample past the last scan end.
+    const std::vector<ImuSample> imu =
+        simulate_imu(traj, p.T_base_imu, p.imu_rate_hz, p.imu_noise, mix(opt.seed, 1), 0.0, duration + 1.5 / p.imu_rate_hz);
+    io::write_imu_csv((tmp / "imu.csv").string(), imu);
+    sum.imu_samples = imu.size();
+    {
+      std::vector<double> t;
+      std::vector<SE3> poses;
+      for (const auto& s : imu) t.push_back(s.t), poses.push_back(traj.at(s.t).pose);
+      write_tum_lines((tmp / "gt" / "poses_imu.tum").string(), t, poses);
+      // Footprint trace: the base projected onto the bare earth, at 20 Hz.
+      std::string fp = "t,x,y,z,yaw\n";
+      char buf[160];
+      for (double tt = 0.0; tt <= duration + 1e-9; tt += 0.05) {
+        const SE3 T = traj.at(tt).pose;
+        const Eigen::Vector3d x = T.translation();
+        const Eigen::Vector3d fwd = T.rotation().col(0);
+        const int n = std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f,%.6f\n", tt, x.x(), x.y(),
+                                    world.terrain.height(x.x(), x.y()), std::atan2(fwd.y(), fwd.x()));
+        fp.append(buf, std::size_t(n));
+      }
+      write_file_atomic((tmp / "gt" / "footprint.csv").string(), fp);
+    }
+
+    std::vector<double> scan_end_t;
+    std::vector<SE3> scan_end_pose;
+    std::string scans_csv = "index,start_s,end_s,points\n";
+    std::string camera_csv = "index,t\n";
+    const auto sensor_pose = [&](double t) { return traj.at(t).pose * p.T_base_lidar; };
+    for (int k = 0; k < opt.frames; ++k) {
+      const double ts = k * period;
+      scene.set_time(ts + 0.5 * period);
+      t0 = std::chrono::steady_clock::now();
+      const PointCloud cloud = simulate_scan(scene, lidar, sensor_pose, ts, mix(opt.seed, 1000 + k));
+      sum.lidar_s += seconds_since(t0);
+      io::write_sequence_scan(dir, k, cloud);
+      sum.points += cloud.size();
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "%d,%.9f,%.9f,%zu\n", k, ts, ts + period, cloud.size());
+      scans_csv += buf;
+      scan_end_t.push_back(ts + period);
+      scan_end_pose.push_back(traj.at(ts + period).pose);
+      if (opt.camera) {
+        // One image per scan, at the scan's middle (where dynamic objects were placed).
+        const double tc = ts + 0.5 * period;
+        t0 = std::chrono::steady_clock::now();
+        const CameraImage img = render_camera(scene, p.camera, traj.at(tc).pose * p.T_base_camera);
+        sum.camera_s += seconds_since(t0);
+        io::write_png(io::sequence_image_path(dir, k, false), {img.width, img.height, 3, img.rgb});
+        io::write_png(io::sequence_image_path(dir, k, true), {img.width, img.height, 1, img.label});
+        std::snprintf(buf, sizeof buf, "%d,%.9f\n", k, tc);
+        camera_csv += buf;
+        ++sum.images;
+      }
+      if (progress) progress(k + 1, opt.frames);
+    }
+    write_file_atomic((tmp / "scans.csv").string(), scans_csv);
+    if (opt.camera) write_file_atomic((tmp / "camera" / "times.csv").string(), camera_csv);
+    write_tum_lines((tmp / "gt" / "poses_scan_end.tum").string(), scan_end_t, scan_end_pose);
+
+    // Ground-truth rasters around the driven path (+-20 m) at 0.1 m.
+    io::RasterMeta r;
+    r.resolution = 0.1;
+    Eigen::Vector2d lo(1e18, 1e18), hi(-1e18, -1e18);
+    for (double tt = 0.0; tt <= duration + 1e-9; tt += 0.1) {
+      const Eigen::Vector2d xy = traj.at(tt).pose.translation().head<2>();
+      lo = lo.cwiseMin(xy), hi = hi.cwiseMax(xy);
+      if (tt > 0.0) sum.path_length_m += (xy - traj.at(tt - 0.1).pose.translation().head<2>()).norm();
+    }
+    r.origin_x = std::floor(lo.x() - 20.0), r.origin_y = std::floor(lo.y() - 20.0);
+    r.cols = int(std::ceil((hi.x() + 20.0 - r.origin_x) / r.resolution));
+    r.rows = int(std::ceil((hi.y() + 20.0 - r.origin_y) / r.resolution));
+    std::vector<float> elevation(std::size_t(r.rows) * r.cols);
+    for (int row = 0; row < r.rows; ++row)
+      for (int col = 0; col < r.cols; ++col)
+        elevation[std::size_t(row) * r.cols + col] = float(world.terrain.height(
+            r.origin_x + (col + 0.5) * r.resolution, r.origin_y + (row + 0.5) * r.resolution));
+    io::write_npy((tmp / "gt" / "elevation.npy").string(), elevation, r.rows, r.cols);
+    io::write_npy((tmp / "gt" / "traversable.npy").string(), traversable_mask(world, r, p.robot_height_m), r.rows,
+                  r.cols);
+
+    io::SequenceMeta meta;
+    meta.generator = "sylva simulate " SYLVA_VERSION;
+    meta.preset = p.name;
+    meta.seed = opt.seed;
+    meta.frames = opt.frames;
+    meta.robot_height_m = p.robot_height_m;
+    meta.footprint_length_m = p.footprint_length_m;
+    meta.footprint_width_m = p.footprint_width_m;
+    meta.lidar.model = lidar.name;
+    meta.lidar.rate_hz = lidar.rate_hz;
+    meta.lidar.rings = int(lidar.elevation_deg.size());
+    meta.lidar.columns = lidar.non_repetitive ? 0 : lidar.columns;
+    meta.lidar.min_range = lidar.min_range;
+    meta.lidar.max_range = lidar.max_range;
+    meta.lidar.T_base_lidar = io::to_pose_array(p.T_base_lidar);
+    meta.imu.rate_hz = p.imu_rate_hz;
+    meta.imu.gyro_noise_density = p.imu_noise.gyro_noise_density;
+    meta.imu.accel_noise_density = p.imu_noise.accel_noise_density;
+    meta.imu.gyro_bias_random_walk = p.imu_noise.gyro_bias_random_walk;
+    meta.imu.accel_bias_random_walk = p.imu_noise.accel_bias_random_walk;
+    meta.imu.T_base_imu = io::to_pose_array(p.T_base_imu);
+    meta.camera.enabled = opt.camera;
+    if (opt.camera) {
+      meta.camera.rate_hz = lidar.rate_hz;
+      meta.camera.width = p.camera.width, meta.camera.height = p.camera.height;
+      meta.camera.fx = p.camera.fx, meta.camera.fy = p.camera.fy, meta.camera.cx = p.camera.cx,
+      meta.camera.cy = p.camera.cy;
+      meta.camera.T_base_camera = io::to_pose_array(p.T_base_camera);
+    }
+    meta.raster = r;
+    io::write_sequence_meta(dir, meta);
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  // Replace a previous sequence only now that the new one is complete.
+  fs::remove_all(out, ec);
+  fs::rename(tmp, out, ec);
+  if (ec) throw Error("cannot move the sequence into place: " + ec.message(), out.string());
+  sum.frames = opt.frames;
+  sum.duration_s = duration;
+  sum.total_s = seconds_since(t_total);
+  return sum;
+}
+
+}  // namespace sylva::sim

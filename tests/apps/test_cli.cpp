@@ -135,3 +135,23 @@ TEST(Cli, ConvertRoundTrip) {
   EXPECT_EQ(bad.code, 1);
   expect_one_error_line(bad);
 }
+
+TEST(Cli, SimulateWritesASequenceInfoDescribes) {
+  sylva::testing::TempDir dir;
+  const std::string seq = dir.file("seq");
+  Result r = run("simulate --preset harvester --frames 2 --seed 3 --out " + q(seq));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("2 frames"), std::string::npos) << r.out;
+  r = run("info " + q(seq) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["scans"], 2);
+  EXPECT_EQ(j["lidar"]["model"], "os1-128");
+  EXPECT_EQ(run("simulate --preset moon --frames 2 --out " + q(seq)).code, 2);
+  EXPECT_EQ(run("simulate --frames 0 --out " + q(seq)).code, 2);
+  // A damaged sequence is a one-line error.
+  std::filesystem::remove(std::filesystem::path(seq) / "scans" / "000001.ply");
+  r = run("info " + q(seq));
+  EXPECT_EQ(r.code, 1);
+  expect_one_error_line(r);
+}

@@ -108,3 +108,21 @@ TEST(Config, LoadsFileAndReportsMissingFile) {
   EXPECT_DOUBLE_EQ(c.icp.max_distance, 1.5);
   EXPECT_THROW(load_config<TestConfig>(dir.file("missing.yaml")), Error);
 }
+
+TEST(Config, ToYamlRoundTrips) {
+  TestConfig c;
+  c.voxel_size = 0.1 + 0.2;  // not exactly representable in short decimal
+  c.name = "say \"hi\"";
+  c.ranges = {0.5, 1e-9, 3.0};
+  c.icp.robust_kernel = false;
+  c.icp.max_iterations = 7;
+  const std::string yaml = to_yaml(c);
+  EXPECT_NE(yaml.find("icp:\n  max_distance: 3.0\n"), std::string::npos) << yaml;
+  const TestConfig r = parse(yaml);
+  EXPECT_EQ(r.voxel_size, c.voxel_size);
+  EXPECT_EQ(r.name, c.name);
+  EXPECT_EQ(r.ranges, c.ranges);
+  EXPECT_EQ(r.gravity, c.gravity);
+  EXPECT_FALSE(r.icp.robust_kernel);
+  EXPECT_EQ(r.icp.max_iterations, 7);
+}

@@ -119,7 +119,68 @@ class Reader {
   std::vector<std::string> known_;
 };
 
+// Shortest text that reads back to the same double (".inf" for infinities).
+std::string format_double(double v);
+// A YAML double-quoted string.
+std::string quote(const std::string& s);
+
+// Emits YAML for a config struct (the inverse of Reader), deterministic text.
+class Writer {
+ public:
+  explicit Writer(std::string& out, int indent = 0) : out_(out), indent_(indent) {}
+
+  template <class T>
+  void operator()(const char* name, const T& value) {
+    out_.append(static_cast<std::size_t>(indent_), ' ');
+    out_ += name;
+    out_ += ':';
+    if constexpr (is_section<T>::value) {
+      out_ += '\n';
+      Writer sub(out_, indent_ + 2);
+      const_cast<T&>(value).visit(sub);  // visit() only reads through a Writer
+    } else {
+      out_ += ' ';
+      scalar(value);
+      out_ += '\n';
+    }
+  }
+
+ private:
+  template <class T>
+  void scalar(const T& v) {
+    if constexpr (std::is_same_v<T, bool>) {
+      out_ += v ? "true" : "false";
+    } else if constexpr (std::is_integral_v<T>) {
+      out_ += std::to_string(v);
+    } else if constexpr (std::is_floating_point_v<T>) {
+      out_ += format_double(static_cast<double>(v));
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      out_ += quote(v);
+    } else if constexpr (is_vector<T>::value || is_array<T>::value) {
+      out_ += '[';
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (i) out_ += ", ";
+        scalar(v[i]);
+      }
+      out_ += ']';
+    } else {
+      static_assert(sizeof(T) == 0, "unsupported config field type");
+    }
+  }
+  std::string& out_;
+  int indent_;
+};
+
 }  // namespace config_detail
+
+// YAML text of a config struct: what load_config reads back to the same values.
+template <class T>
+std::string to_yaml(const T& config) {
+  std::string out;
+  config_detail::Writer w(out);
+  const_cast<T&>(config).visit(w);
+  return out;
+}
 
 // Fills `config` (already holding its defaults) from a parsed YAML tree.
 template <class T>

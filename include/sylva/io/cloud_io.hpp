@@ -17,6 +17,7 @@ enum class FileKind {
   KittiTimes,        // one number a line
   TumTrajectory,     // 8 numbers a line
   KittiSequence,     // directory with velodyne/
+  SylvaSequence,     // directory with sequence.yaml (docs/formats.md)
   Unknown
 };
 

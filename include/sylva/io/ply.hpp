@@ -24,7 +24,10 @@ CloudFile read_ply_memory(std::string_view data, const std::string& source);
 // Writes xyz (float, or double when |coordinate| > 1e5 to keep millimetres),
 // intensity (float), time (double, seconds relative to stamp), ring and label
 // (ushort) and extras (double), atomically.
-void write_ply(const std::string& path, const PointCloud& cloud, PlyFormat format = PlyFormat::BinaryLittleEndian);
-std::string encode_ply(const PointCloud& cloud, PlyFormat format);
+// PlyTime::Nanoseconds writes time as `uint t` (ns since stamp, ouster_ros style) instead.
+enum class PlyTime { Seconds, Nanoseconds };
+void write_ply(const std::string& path, const PointCloud& cloud, PlyFormat format = PlyFormat::BinaryLittleEndian,
+               PlyTime time = PlyTime::Seconds);
+std::string encode_ply(const PointCloud& cloud, PlyFormat format, PlyTime time = PlyTime::Seconds);
 
 }  // namespace sylva::io

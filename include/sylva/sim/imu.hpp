@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "sylva/core/imu_sample.hpp"
 #include "sylva/core/lie.hpp"
 #include "sylva/sim/trajectory.hpp"
 
@@ -23,11 +24,7 @@ struct ImuNoise {
   static ImuNoise none() { return {0, 0, 0, 0, 0, 0}; }
 };
 
-struct ImuSample {
-  double t = 0.0;
-  Eigen::Vector3d acc = Eigen::Vector3d::Zero();   // specific force, IMU frame, m/s^2 (+9.81 z at rest, level)
-  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();  // angular rate, IMU frame, rad/s
-};
+using sylva::ImuSample;  // core/imu_sample.hpp: t, acc (specific force), gyro, IMU frame
 
 constexpr double kGravity = 9.81;  // g^N = (0, 0, -kGravity)
 
