@@ -27,9 +27,9 @@ demo: build
 bench: build
 	@$(BUILD_DIR)/bench/sylva_bench --benchmark_min_time=0.2
 
-# Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (CMakePresets.json: debug-asan).
+# Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (CMakePresets.json: asan).
 asan: deps
-	@cmake --preset debug-asan -G Ninja >/dev/null
+	@cmake --preset asan -G Ninja >/dev/null
 	@cmake --build build-asan -j $(JOBS)
 	@cd build-asan && ctest --output-on-failure -j $(JOBS)
 

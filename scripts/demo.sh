@@ -7,8 +7,8 @@ SYLVA=${1:-build/sylva}
 DATA=${2:-../shared/data}
 OUT=demo-out
 mkdir -p "$OUT"
-echo "== 1. simulate a forest: backpack with a Hesai XT32, 60 scans (6 s), camera on =="
-"$SYLVA" simulate --preset backpack-forest --frames 60 --seed 1 --camera --out "$OUT/backpack-forest"
+echo "== 1. simulate a forest: backpack with a Hesai XT32, 100 scans (10 s), camera on =="
+"$SYLVA" simulate --preset backpack-forest --frames 100 --seed 1 --camera --out "$OUT/backpack-forest"
 "$SYLVA" info "$OUT/backpack-forest"
 echo
 if [ ! -d "$DATA" ]; then

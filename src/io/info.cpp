@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "sylva/core/classes.hpp"
 #include "sylva/core/error.hpp"
 #include "sylva/io/cloud_io.hpp"
 #include "sylva/io/kitti.hpp"
@@ -252,7 +253,13 @@ std::string format_info_text(const json& j) {
     std::vector<std::pair<long long, std::string>> classes;  // JSON keys sort as text; print by id
     for (const auto& [k, v] : j["class_histogram"].items()) classes.push_back({std::stoll(k), v.dump()});
     std::sort(classes.begin(), classes.end());
-    for (const auto& [k, v] : classes) os << " " << k << ":" << v;
+    // sylva sequences store sylva class ids: name them.
+    const bool sylva_ids = j.value("kind", "") == "sylva-sequence";
+    for (const auto& [k, v] : classes) {
+      os << " " << k;
+      if (sylva_ids) os << "(" << class_name(static_cast<std::uint16_t>(k)) << ")";
+      os << ":" << v;
+    }
     os << "\n";
   }
   for (const char* key : {"matrices", "calib"})

@@ -2,21 +2,11 @@
 
 #include <cmath>
 #include <numbers>
-#include <random>
+
+#include "sylva/sim/random.hpp"
 
 namespace sylva::sim {
 namespace {
-
-// Own distributions: std:: distributions differ across standard libraries.
-double uniform01(std::mt19937_64& rng) { return (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53; }
-double normal01(std::mt19937_64& rng) {  // Box-Muller; u1 in (0, 1) keeps log finite
-  const double u1 = uniform01(rng), u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
-Eigen::Vector3d normal3(std::mt19937_64& rng, double std_dev) {
-  const double x = normal01(rng), y = normal01(rng), z = normal01(rng);
-  return std_dev * Eigen::Vector3d(x, y, z);
-}
 
 const Eigen::Vector3d kGravityN(0.0, 0.0, -kGravity);  // g^N
 
@@ -26,7 +16,7 @@ std::vector<ImuSample> simulate_imu(const PlatformTrajectory& traj, const SE3& T
                                     const ImuNoise& noise, std::uint64_t seed, double t0, double t1) {
   std::vector<ImuSample> out;
   if (!(rate_hz > 0.0) || !(t1 > t0)) return out;
-  std::mt19937_64 rng(seed);
+  Rng rng(seed);
   const Eigen::Matrix3d R_BS = T_base_imu.rotation();
   const Eigen::Vector3d& t_BS = T_base_imu.translation();
 
@@ -37,8 +27,8 @@ std::vector<ImuSample> simulate_imu(const PlatformTrajectory& traj, const SE3& T
   const double acc_white = noise.accel_noise_density * std::sqrt(rate_hz);
   const double gyro_walk = noise.gyro_bias_random_walk * std::sqrt(dt);
   const double acc_walk = noise.accel_bias_random_walk * std::sqrt(dt);
-  Eigen::Vector3d b_g = normal3(rng, noise.gyro_bias_initial_std);
-  Eigen::Vector3d b_a = normal3(rng, noise.accel_bias_initial_std);
+  Eigen::Vector3d b_g = rng.normal3(noise.gyro_bias_initial_std);
+  Eigen::Vector3d b_a = rng.normal3(noise.accel_bias_initial_std);
 
   out.reserve(static_cast<std::size_t>(std::ceil((t1 - t0) * rate_hz)) + 1);
   for (std::size_t k = 0;; ++k) {
@@ -56,11 +46,11 @@ std::vector<ImuSample> simulate_imu(const PlatformTrajectory& traj, const SE3& T
 
     ImuSample m;
     m.t = t;
-    m.gyro = omega_S + b_g + normal3(rng, gyro_white);
-    m.acc = a_S + b_a + normal3(rng, acc_white);
+    m.gyro = omega_S + b_g + rng.normal3(gyro_white);
+    m.acc = a_S + b_a + rng.normal3(acc_white);
     out.push_back(m);
-    b_g += normal3(rng, gyro_walk);
-    b_a += normal3(rng, acc_walk);
+    b_g += rng.normal3(gyro_walk);
+    b_a += rng.normal3(acc_walk);
   }
   return out;
 }

@@ -11,6 +11,7 @@
 
 #include "sylva/core/classes.hpp"
 #include "sylva/core/error.hpp"
+#include "sylva/sim/random.hpp"
 
 // Conventions shared by all models:
 // - Sensor frame: x forward, y left, z up. Ring 0 is the lowest beam for every
@@ -53,25 +54,6 @@ std::vector<double> linspace(double lo, double hi, int n) {
   return v;
 }
 
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-// std:: distributions differ between standard libraries; these do not.
-struct Rng {
-  std::mt19937_64 g;
-  explicit Rng(std::uint64_t s) : g(s) {}
-  double uniform() { return double(g() >> 11) * 0x1.0p-53; }  // [0, 1)
-  bool coin() { return (g() >> 63) != 0; }
-  double normal() {  // Box-Muller, one value per call
-    const double u1 = 1.0 - uniform();  // (0, 1]
-    const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-  }
-};
 
 // Diffuse reflectivity at 905 nm per SemanticClass (bark and soil are dark, leaves bright).
 double reflectivity(std::uint16_t label) {
@@ -127,6 +109,8 @@ bool cast_beam(const Beam& b, const Firing& f, const Eigen::Vector3d& d, Rng& rn
   }
   if (b.m.range_noise_std > 0) range += b.m.range_noise_std * rng.normal();
   if (range < b.m.min_range || range > b.m.max_range) return false;
+  // Weak echoes (dark bark, grazing ground) fall below the detection threshold earlier.
+  if (b.m.range_by_reflectivity && range > b.m.max_range * std::sqrt(std::max(refl, 0.0) / 0.8)) return false;
   out.p = range * d;
   // Intensity like Ouster's calibrated "reflectivity": the raw echo ~ rho cos(i) / r^2
   // is multiplied back by r^2, leaving rho |cos(i)|, scaled so that a 100 % Lambertian

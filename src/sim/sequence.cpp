@@ -12,6 +12,7 @@
 #include "sylva/io/sequence.hpp"
 #include "sylva/io/trajectory.hpp"
 #include "sylva/sim/lidar.hpp"
+#include "sylva/sim/random.hpp"
 #include "sylva/sim/scene.hpp"
 
 namespace sylva::sim {
@@ -36,13 +37,6 @@ SE3 forward_camera(double x, double y, double z, double pitch_down) {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-std::uint64_t mix(std::uint64_t a, std::uint64_t b) {  // splitmix64 of a combined key
-  std::uint64_t z = a * 0x9e3779b97f4a7c15ull + b + 0x632be59bd9b4e019ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
 }
 
 // Non-traversable cells: rigid things within robot height (stems, low branches, rocks,
@@ -199,7 +193,7 @@ SimulateSummary simulate_sequence(const SimulateOptions& opt, const std::functio
   try {
     // IMU over the whole sequence, one sample past the last scan end.
     const std::vector<ImuSample> imu =
-        simulate_imu(traj, p.T_base_imu, p.imu_rate_hz, p.imu_noise, mix(opt.seed, 1), 0.0, duration + 1.5 / p.imu_rate_hz);
+        simulate_imu(traj, p.T_base_imu, p.imu_rate_hz, p.imu_noise, stream_seed(opt.seed, 1), 0.0, duration + 1.5 / p.imu_rate_hz);
     io::write_imu_csv((tmp / "imu.csv").string(), imu);
     sum.imu_samples = imu.size();
     {
@@ -230,7 +224,7 @@ SimulateSummary simulate_sequence(const SimulateOptions& opt, const std::functio
       const double ts = k * period;
       scene.set_time(ts + 0.5 * period);
       t0 = std::chrono::steady_clock::now();
-      const PointCloud cloud = simulate_scan(scene, lidar, sensor_pose, ts, mix(opt.seed, 1000 + k));
+      const PointCloud cloud = simulate_scan(scene, lidar, sensor_pose, ts, stream_seed(opt.seed, 1000 + k));
       sum.lidar_s += seconds_since(t0);
       io::write_sequence_scan(dir, k, cloud);
       sum.points += cloud.size();

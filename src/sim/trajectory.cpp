@@ -3,23 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <random>
 #include <stdexcept>
 
 #include <Eigen/Geometry>
+
+#include "sylva/sim/random.hpp"
 
 namespace sylva::sim {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-
-// Own distributions: std:: distributions differ across standard libraries.
-double uniform01(std::mt19937_64& rng) { return (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53; }
-double uniform(std::mt19937_64& rng, double a, double b) { return a + (b - a) * uniform01(rng); }
-double normal01(std::mt19937_64& rng) {  // Box-Muller; u1 in (0, 1) keeps log finite
-  const double u1 = uniform01(rng), u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-}
 
 // Uniform cubic B-spline in cumulative form: p = c0 + sum_k Bt_k (c_k - c_{k-1}).
 // Equal control points give exactly constant value and exactly zero derivatives.
@@ -227,7 +220,7 @@ PlatformTrajectory PlatformTrajectory::plan(const World& world, Platform platfor
                                             double duration_s, std::uint64_t seed) {
   if (world.trails.empty() || world.trails.front().empty())
     throw std::invalid_argument("PlatformTrajectory::plan: the world has no trail");
-  std::mt19937_64 rng(seed);
+  Rng rng(seed);
   const bool backpack = platform == Platform::Backpack;
   const double ts = std::max(0.0, config.standstill_s);
   const double duration = std::max(duration_s, ts);
@@ -259,8 +252,8 @@ PlatformTrajectory PlatformTrajectory::plan(const World& world, Platform platfor
   // Seeded lateral wander (< 0.5 m), faded in over the first 5 m.
   const double amp = platform == Platform::Harvester ? 0.5 : 1.0;
   const double a1 = 0.2 * amp, a2 = (backpack ? 0.1 : 0.05) * amp;
-  const double l1 = uniform(rng, 15.0, 30.0), l2 = uniform(rng, 5.0, 10.0);
-  const double ph1 = uniform(rng, 0.0, 2.0 * kPi), ph2 = uniform(rng, 0.0, 2.0 * kPi);
+  const double l1 = rng.uniform(15.0, 30.0), l2 = rng.uniform(5.0, 10.0);
+  const double ph1 = rng.uniform(0.0, 2.0 * kPi), ph2 = rng.uniform(0.0, 2.0 * kPi);
   auto wander = [&](double s) {
     return smoothstep(s / 5.0) * (a1 * std::sin(2.0 * kPi * s / l1 + ph1) + a2 * std::sin(2.0 * kPi * s / l2 + ph2));
   };
@@ -294,23 +287,23 @@ PlatformTrajectory PlatformTrajectory::plan(const World& world, Platform platfor
     const double deg = kPi / 180.0, rho = 0.8;
     double r = 0.0, q = 0.0;
     for (int j = 0; j < n; ++j) {
-      r = rho * r + std::sqrt(1.0 - rho * rho) * 1.0 * deg * normal01(rng);
-      q = rho * q + std::sqrt(1.0 - rho * rho) * 1.0 * deg * normal01(rng);
+      r = rho * r + std::sqrt(1.0 - rho * rho) * 1.0 * deg * rng.normal();
+      q = rho * q + std::sqrt(1.0 - rho * rho) * 1.0 * deg * rng.normal();
       const double env = smoothstep(((j - 2) * dt - ts) / Tr);
       rpy[j].x() = env * std::clamp(r, -2.5 * deg, 2.5 * deg);
       rpy[j].y() = env * std::clamp(q, -2.5 * deg, 2.5 * deg);
     }
     const double max_rate = config.max_yaw_rate > 0.0 ? config.max_yaw_rate : 1.0;
-    double tb = ts + Tr + uniform(rng, 3.0, 8.0);
+    double tb = ts + Tr + rng.uniform(3.0, 8.0);
     while (tb < duration) {
-      const double A = (uniform01(rng) < 0.5 ? -1.0 : 1.0) * uniform(rng, 25.0, 60.0) * deg;
+      const double A = (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(25.0, 60.0) * deg;
       const double T = std::max(4.0 * dt, std::abs(A) * kPi / (0.7 * max_rate));
       const bool walking = t_stop < 0.0 || tb + T < t_stop - Tr;  // not while stopping
       for (int j = 0; j < n && walking; ++j) {
         const double x = ((j - 2) * dt - tb) / T;
         if (x > 0.0 && x < 1.0) rpy[j].z() += 0.5 * A * (1.0 - std::cos(2.0 * kPi * x));
       }
-      tb += T + uniform(rng, 8.0, 20.0);
+      tb += T + rng.uniform(8.0, 20.0);
     }
   } else {
     // Wheels on the ground: roll/pitch from the terrain normal averaged over the footprint.

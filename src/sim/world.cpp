@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "sylva/core/error.hpp"
+#include "sylva/sim/random.hpp"
 
 namespace sylva::sim {
 
@@ -97,55 +98,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
-
-// mt19937_64 is specified bit-exactly by the standard; the distributions are not,
-// so uniform/normal/poisson are written here to keep worlds identical everywhere.
-class Rng {
- public:
-  // One independent stream per world component: changing how many numbers one
-  // component draws leaves the others as they were.
-  Rng(std::uint64_t seed, std::uint64_t stream) : g_(splitmix64(splitmix64(seed) ^ splitmix64(stream + 1000))) {}
-  double uniform() { return double(g_() >> 11) * 0x1.0p-53; }  // [0, 1)
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
-  bool chance(double p) { return uniform() < p; }
-  int integer(int lo, int hi) {  // inclusive
-    return lo + int(std::min<double>(std::floor(uniform() * double(hi - lo + 1)), double(hi - lo)));
-  }
-  double normal() {  // Box-Muller
-    if (has_spare_) {
-      has_spare_ = false;
-      return spare_;
-    }
-    const double u1 = 1.0 - uniform(), u2 = uniform();  // u1 in (0, 1]
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2 * kPi * u2);
-    has_spare_ = true;
-    return r * std::cos(2 * kPi * u2);
-  }
-  int poisson(double lambda) {
-    if (lambda <= 0) return 0;
-    if (lambda > 30) return std::max(0, int(std::lround(lambda + std::sqrt(lambda) * normal())));
-    const double L = std::exp(-lambda);
-    int k = 0;
-    for (double p = uniform(); p > L; p *= uniform()) ++k;
-    return k;
-  }
-  Eigen::Vector3d unit_vector() {
-    const double z = uniform(-1.0, 1.0), phi = uniform(0.0, 2 * kPi), r = std::sqrt(std::max(0.0, 1 - z * z));
-    return {r * std::cos(phi), r * std::sin(phi), z};
-  }
-
- private:
-  std::mt19937_64 g_;
-  double spare_ = 0.0;
-  bool has_spare_ = false;
-};
 
 // Stream ids (never reuse one for another purpose).
 enum Stream : std::uint64_t {

@@ -52,6 +52,7 @@ LidarModel ideal(const std::string& name) {
   LidarModel m = lidar_model(name);
   m.range_noise_std = 0.0;
   m.dropout = 0.0;
+  m.range_by_reflectivity = false;
   m.beam_divergence_rad = 0.0;
   return m;
 }
@@ -120,6 +121,35 @@ TEST(Lidar, RangesToPlane) {
       }
     }
   }
+}
+
+TEST(Lidar, WeakEchoesAreLostByTheRadarEquation) {
+  // Ground (rho 0.25) seen from h at elevation el: incidence cos = sin(-el), so the echo is
+  // detected only while h / sin(-el) <= max_range * sqrt(0.25 sin(-el) / 0.8).
+  const World w = flat_world();
+  const Scene scene(w);
+  const double h = 2.0;
+  LidarModel m = ideal("os1-64");
+  m.range_by_reflectivity = true;
+  const PointCloud pc = simulate_scan(scene, m, [&](double) { return at(0, 0, h); }, 0.0, 1);
+  std::vector<int> per_ring(m.elevation_deg.size(), 0);
+  for (std::size_t i = 0; i < pc.size(); ++i) ++per_ring[pc.ring[i]];
+  int seen = 0, lost = 0;
+  for (std::size_t r = 0; r < m.elevation_deg.size(); ++r) {
+    const double s = std::sin(-m.elevation_deg[r] * kDeg);
+    if (s <= 0) continue;
+    const double range = h / s, limit = m.max_range * std::sqrt(0.25 * s / 0.8);
+    if (range < 0.98 * limit) {
+      EXPECT_EQ(per_ring[r], m.columns) << "ring " << r;
+      ++seen;
+    }
+    if (range > 1.02 * limit) {
+      EXPECT_EQ(per_ring[r], 0) << "ring " << r;
+      ++lost;
+    }
+  }
+  EXPECT_GT(seen, 5);
+  EXPECT_GT(lost, 5);
 }
 
 TEST(Lidar, CylinderAtKnownDistance) {
@@ -262,7 +292,9 @@ TEST(Lidar, Deterministic) {
   expect_identical(a, one);
   expect_identical(a, two);
   // Dropout happens at about the configured rate: an ideal scan has ~1 % more points.
-  const PointCloud full = simulate_scan(scene, ideal("os1-64"), pose, 0.0, 42);
+  LidarModel no_dropout = m;
+  no_dropout.dropout = 0.0;
+  const PointCloud full = simulate_scan(scene, no_dropout, pose, 0.0, 42);
   EXPECT_NEAR(double(a.size()) / full.size(), 1.0 - m.dropout, 0.01);
 }
 
@@ -280,7 +312,8 @@ TEST(Lidar, Mid360FrameCoversFov) {
   box.label = id(SemanticClass::Rock);
   w.meshes.push_back(box);
   const Scene scene(w);
-  const LidarModel m = lidar_model("mid360");
+  LidarModel m = lidar_model("mid360");
+  m.range_by_reflectivity = false;  // coverage of the pattern only: every direction returns
   auto pose = [](double) { return SE3(); };
   const PointCloud a = simulate_scan(scene, m, pose, 0.0, 5);
   const PointCloud b = simulate_scan(scene, m, pose, 0.1, 5);

@@ -22,6 +22,9 @@ struct LidarModel {
   double range_noise_std = 0.02;       // m, 1 sigma
   double beam_divergence_rad = 0.0025; // full angle; drives mixed returns at edges
   double dropout = 0.01;               // probability a valid return is lost
+  // max_range is the datasheet range at 80 % reflectivity; a weaker echo is lost
+  // sooner: detection range = max_range * sqrt(rho |cos(incidence)| / 0.8) (echo ~ rho cos / r^2).
+  bool range_by_reflectivity = true;
   bool non_repetitive = false;         // Livox Mid-360: rosette-like pattern, points_per_scan below
   int points_per_scan = 0;             // non-repetitive sensors
 };
