@@ -43,6 +43,8 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 add_subdirectory(src/core)
 add_subdirectory(src/io)
 add_subdirectory(src/sim)
+add_subdirectory(src/eval)
+add_subdirectory(src/odometry)
 add_subdirectory(apps/sylva)
 
 if(SYLVA_BUILD_TESTS)

@@ -12,6 +12,7 @@
 
 #include "sylva/core/allocator.hpp"
 #include "sylva/core/error.hpp"
+#include "sylva/eval/trajectory_metrics.hpp"
 #include "sylva/io/cloud_io.hpp"
 #include "sylva/io/info.hpp"
 #include "sylva/io/pcd.hpp"
@@ -52,6 +53,52 @@ int run_convert(const ConvertArgs& a) {
   if (a.ascii && ext == ".ply") write_ply(a.output, f.cloud, PlyFormat::Ascii);
   else if (a.ascii && ext == ".pcd") write_pcd(a.output, f.cloud, PcdData::Ascii);
   else write_cloud(a.output, f.cloud);
+  return 0;
+}
+
+struct EvalArgs {
+  std::string gt, est, gt_times, est_times, align = "se3";
+  double delta = 10.0;
+  bool all_pairs = false, json = false;
+};
+
+sylva::io::Trajectory read_any_trajectory(const std::string& path, const std::string& times, bool& is_kitti) {
+  using namespace sylva::io;
+  const FileKind k = detect_kind(path);
+  if (k == FileKind::TumTrajectory) {
+    is_kitti = false;
+    return read_tum(path);
+  }
+  if (k == FileKind::KittiPoses) {
+    is_kitti = times.empty();
+    return read_kitti_poses(path, times);
+  }
+  throw sylva::Error(std::string("not a trajectory (TUM or KITTI poses) but ") + to_string(k), path);
+}
+
+int run_eval_trajectory(const EvalArgs& a) {
+  bool gt_kitti = false, est_kitti = false;
+  const sylva::io::Trajectory gt = read_any_trajectory(a.gt, a.gt_times, gt_kitti);
+  const sylva::io::Trajectory est = read_any_trajectory(a.est, a.est_times, est_kitti);
+  sylva::eval::MetricsOptions opt;
+  opt.align = sylva::eval::parse_alignment(a.align);
+  opt.rpe_delta_m = a.delta;
+  opt.all_pairs = a.all_pairs;
+  // KITTI poses without times carry frame indices: associate by index, as evo does.
+  opt.by_index = gt_kitti && est_kitti;
+  const sylva::eval::TrajectoryMetrics m = sylva::eval::evaluate(gt, est, opt);
+  const nlohmann::json j = sylva::eval::to_json(m);
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("ATE (%s aligned, %zu poses): rmse %.6f m, mean %.6f, median %.6f, max %.6f\n",
+              sylva::eval::to_string(m.aligned_with).c_str(), m.ate.count, m.ate.rmse, m.ate.mean, m.ate.median,
+              m.ate.max);
+  std::printf("RPE (delta %.3g m, %zu pairs): rmse %.6f m, mean %.6f, median %.6f, max %.6f\n", m.rpe_delta_m,
+              m.rpe.count, m.rpe.rmse, m.rpe.mean, m.rpe.median, m.rpe.max);
+  std::printf("RPE (KITTI devkit, %zu segments): %.4f %%\n", m.kitti.segments, m.kitti.percent);
+  std::printf("path length: %.3f m\n", m.path_length_m);
   return 0;
 }
 
@@ -110,6 +157,21 @@ int main(int argc, char** argv) {
   simulate->add_option("--lidar", sim.lidar, "Override the preset's LiDAR model")
       ->check(CLI::IsMember(sylva::sim::lidar_model_names()));
 
+  EvalArgs ev;
+  CLI::App* eval = app.add_subcommand("eval", "Metrics against ground truth");
+  eval->require_subcommand(1);
+  CLI::App* eval_traj = eval->add_subcommand("trajectory", "ATE and RPE, evo-compatible (docs/RESULTS.md)");
+  eval_traj->add_option("--gt", ev.gt, "Reference trajectory (TUM or KITTI poses)")->required();
+  eval_traj->add_option("--est", ev.est, "Estimated trajectory (TUM or KITTI poses)")->required();
+  eval_traj->add_option("--gt-times", ev.gt_times, "KITTI times.txt for --gt");
+  eval_traj->add_option("--est-times", ev.est_times, "KITTI times.txt for --est");
+  eval_traj->add_option("--align", ev.align, "Alignment before the metrics")
+      ->check(CLI::IsMember({"se3", "sim3", "none"}))
+      ->capture_default_str();
+  eval_traj->add_option("--delta", ev.delta, "RPE pair distance in metres")->check(CLI::PositiveNumber)->capture_default_str();
+  eval_traj->add_flag("--all-pairs", ev.all_pairs, "RPE over all pairs at delta (evo --all_pairs)");
+  eval_traj->add_flag("--json", ev.json, "Print JSON");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -124,12 +186,13 @@ int main(int argc, char** argv) {
   }
 
   if (app.get_subcommands().empty()) {
-    std::cerr << "sylva: error: a command is required: info, convert or simulate (run 'sylva --help')\n";
+    std::cerr << "sylva: error: a command is required: info, convert, simulate or eval (run 'sylva --help')\n";
     return 2;
   }
   try {
     if (*info) return run_info(info_input, info_labels, info_json);
     if (*convert) return run_convert(conv);
+    if (*eval_traj) return run_eval_trajectory(ev);
     if (*simulate) return run_simulate(sim, !quiet && (progress || isatty(2)));
   } catch (const sylva::Error& e) {
     std::cerr << "sylva: error: " << e.message() << "\n";

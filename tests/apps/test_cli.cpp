@@ -155,3 +155,21 @@ TEST(Cli, SimulateWritesASequenceInfoDescribes) {
   EXPECT_EQ(r.code, 1);
   expect_one_error_line(r);
 }
+
+TEST(Cli, EvalTrajectoryReproducesEvo) {
+  SYLVA_REQUIRE_DATA("trajectories/KITTI_00_ORB.txt");
+  const std::string gt = q(data("trajectories/KITTI_00_gt.txt"));
+  Result r = run("eval trajectory --gt " + gt + " --est " + q(data("trajectories/KITTI_00_ORB.txt")) +
+                 " --align se3 --delta 10 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["ate_rmse_m"].get<double>(), 1.30345, 1e-4);
+  EXPECT_NEAR(j["rpe"]["rmse"].get<double>(), 0.22626, 1e-4);
+  r = run("eval trajectory --gt " + gt + " --est " + q(data("trajectories/KITTI_00_SPTAM.txt")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("rmse 3.738488 m"), std::string::npos) << r.out;
+  EXPECT_EQ(run("eval trajectory --gt " + gt + " --est " + gt + " --align affine").code, 2);
+  r = run("eval trajectory --gt " + gt + " --est " + q(data("kitti00/calib.txt")));
+  EXPECT_EQ(r.code, 1);
+  expect_one_error_line(r);
+}

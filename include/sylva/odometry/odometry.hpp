@@ -1,0 +1,74 @@
+#pragma once
+// The LiDAR-inertial odometry pipeline of D4.4 §2 (KISS-ICP layout): predict with the
+// IMU motion model (or constant velocity), deskew, downsample twice, register to the
+// local map with the gravity term, update the map.
+#include <cstddef>
+#include <deque>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sylva/core/imu_sample.hpp"
+#include "sylva/core/lie.hpp"
+#include "sylva/core/point_cloud.hpp"
+#include "sylva/odometry/config.hpp"
+#include "sylva/odometry/registration.hpp"
+#include "sylva/odometry/voxel_hash_map.hpp"
+
+namespace sylva::odometry {
+
+struct FrameResult {
+  SE3 pose;                  // T^N_B at scan end
+  double time = 0.0;         // scan end: stamp + last point time (absolute seconds)
+  double start_time = 0.0;   // first point time
+  SE3 start_pose;            // T^N_B at the first point (from the motion model), for redeskew()
+  std::vector<Eigen::Vector3d> deskewed;   // range-filtered, deskewed, base frame at `time`
+  std::vector<Eigen::Vector3d> keypoints;  // registration keypoints Q, base frame
+  bool imu_used = false;     // prediction and deskew from the IMU motion model
+  bool imu_gap = false;      // warning: IMU wanted but missing / gappy: constant velocity used
+  bool first_frame = false;
+  int iterations = 0;
+  std::size_t correspondences = 0;
+  double threshold = 0.0;    // adaptive correspondence threshold used
+  double beta = 0.0;         // eq. 15
+};
+
+class LidarInertialOdometry {
+ public:
+  // T_base_lidar, T_base_imu: sensor poses in the base frame (extrinsics, eq. 3).
+  LidarInertialOdometry(const OdometryConfig& config, const SE3& T_base_lidar, const SE3& T_base_imu);
+
+  // scan: LiDAR frame, per-point time relative to scan.stamp (a scan without times is
+  // treated as instantaneous at stamp). imu: the samples since the previous call (any
+  // overlap with earlier ones is ignored). Returns the base pose at scan end.
+  FrameResult register_frame(const PointCloud& scan, const std::vector<ImuSample>& imu);
+
+  const std::vector<SE3>& poses() const { return poses_; }
+  const std::vector<double>& times() const { return times_; }
+  const VoxelHashMap& local_map() const { return map_; }
+  const OdometryConfig& config() const { return config_; }
+  bool initialised() const { return initialised_; }
+  const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
+
+ private:
+  void initialise(double t_end);
+
+  OdometryConfig config_;
+  SE3 T_base_lidar_, T_base_imu_;
+  VoxelHashMap map_;
+  AdaptiveThreshold adaptive_;
+  std::vector<SE3> poses_;
+  std::vector<double> times_;
+  std::deque<ImuSample> imu_;  // buffered samples, oldest first
+  double last_imu_t_ = -1e300;
+  bool initialised_ = false;
+  Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_N_ = Eigen::Vector3d::Zero();  // base velocity at the last scan end
+  SO3 initial_rotation_;
+  bool standstill_at_start_ = false;
+};
+
+// Roll and pitch (yaw 0) so that R a_mean = -g^N, i.e. R maps the mean specific force to +z.
+SO3 gravity_aligned_rotation(const Eigen::Vector3d& acc_mean);
+
+}  // namespace sylva::odometry

@@ -1,0 +1,26 @@
+#pragma once
+// Range filter and voxel downsampling (KISS-ICP preprocessing, D4.4 §2.2.2).
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace sylva::odometry {
+
+// Integer voxel coordinates of p for voxel size v: floor(p / v).
+Eigen::Vector3i voxel_of(const Eigen::Vector3d& p, double voxel_size);
+
+// Indices of the points with min_range <= |p| <= max_range (finite only), in input order.
+std::vector<std::size_t> range_filter_indices(const std::vector<Eigen::Vector3d>& points, double min_range,
+                                              double max_range);
+std::vector<Eigen::Vector3d> range_filter(const std::vector<Eigen::Vector3d>& points, double min_range,
+                                          double max_range);
+
+// Keeps the first point (in input order) of every voxel: deterministic.
+std::vector<Eigen::Vector3d> voxel_downsample(const std::vector<Eigen::Vector3d>& points, double voxel_size);
+
+// KISS-ICP double downsampling: {merge cloud at 0.5 v, registration keypoints at 1.5 v of the merge cloud}.
+std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3d>> double_downsample(
+    const std::vector<Eigen::Vector3d>& points, double voxel_size);
+
+}  // namespace sylva::odometry
