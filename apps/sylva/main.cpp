@@ -12,6 +12,7 @@
 
 #include "sylva/core/allocator.hpp"
 #include "sylva/core/error.hpp"
+#include "odometry_command.hpp"
 #include "sylva/eval/trajectory_metrics.hpp"
 #include "sylva/io/cloud_io.hpp"
 #include "sylva/io/info.hpp"
@@ -157,6 +158,13 @@ int main(int argc, char** argv) {
   simulate->add_option("--lidar", sim.lidar, "Override the preset's LiDAR model")
       ->check(CLI::IsMember(sylva::sim::lidar_model_names()));
 
+  sylva::app::OdometryArgs od;
+  CLI::App* odometry = app.add_subcommand("odometry", "LiDAR-inertial odometry (D4.4 §2): trajectory.tum + report.json");
+  odometry->add_option("INPUT", od.input, "sylva sequence or KITTI sequence directory")->required();
+  odometry->add_option("--out", od.out, "Output directory")->required();
+  odometry->add_flag("--no-imu", od.no_imu, "Plain LiDAR odometry: constant-velocity prediction, no gravity term");
+  odometry->add_option("--config", od.config, "YAML file overriding the odometry defaults");
+
   EvalArgs ev;
   CLI::App* eval = app.add_subcommand("eval", "Metrics against ground truth");
   eval->require_subcommand(1);
@@ -186,13 +194,17 @@ int main(int argc, char** argv) {
   }
 
   if (app.get_subcommands().empty()) {
-    std::cerr << "sylva: error: a command is required: info, convert, simulate or eval (run 'sylva --help')\n";
+    std::cerr << "sylva: error: a command is required: info, convert, simulate, odometry or eval (run 'sylva --help')\n";
     return 2;
   }
   try {
     if (*info) return run_info(info_input, info_labels, info_json);
     if (*convert) return run_convert(conv);
     if (*eval_traj) return run_eval_trajectory(ev);
+    if (*odometry) {
+      od.progress = !quiet && (progress || isatty(2));
+      return sylva::app::run_odometry(od);
+    }
     if (*simulate) return run_simulate(sim, !quiet && (progress || isatty(2)));
   } catch (const sylva::Error& e) {
     std::cerr << "sylva: error: " << e.message() << "\n";

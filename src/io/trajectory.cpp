@@ -86,15 +86,22 @@ Trajectory parse_kitti_poses(std::string_view text, const std::string& source) {
   return t;
 }
 
-Trajectory read_kitti_poses(const std::string& path, const std::string& times_path) {
-  Trajectory t = parse_kitti_poses(read_file(path), path);
-  if (times_path.empty()) return t;
+std::vector<double> read_kitti_times(const std::string& times_path) {
   const std::string text = read_file(times_path);
   std::vector<double> stamps;
   for_each_record(text, times_path, [&](const std::vector<std::string_view>& tok, const std::string& where) {
     if (tok.size() != 1) throw Error("times line must hold one number", where);
     stamps.push_back(parse_double(tok[0], "time", where));
   });
+  for (std::size_t i = 1; i < stamps.size(); ++i)
+    if (!(stamps[i] >= stamps[i - 1])) throw Error("timestamps go backwards at line " + std::to_string(i + 1), times_path);
+  return stamps;
+}
+
+Trajectory read_kitti_poses(const std::string& path, const std::string& times_path) {
+  Trajectory t = parse_kitti_poses(read_file(path), path);
+  if (times_path.empty()) return t;
+  std::vector<double> stamps = read_kitti_times(times_path);
   if (stamps.size() != t.size())
     throw Error("times file has " + std::to_string(stamps.size()) + " stamps for " + std::to_string(t.size()) +
                     " poses",

@@ -113,9 +113,11 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
   opt.max_iterations = config_.max_num_iterations;
   opt.convergence_criterion = config_.convergence_criterion;
   GravityPrior gp;
-  gp.enabled = out.imu_used && config_.gravity_regularisation;
+  gp.enabled = out.imu_used && config_.gravity_regularisation &&
+               model.acc_kin_B.norm() <= config_.gravity_max_kinematic_acc;
   gp.acc_B = avg.acc_B;
   gp.g_N = Eigen::Vector3d(0, 0, -config_.gravity);
+  gp.weight = config_.gravity_weight;
   const RegistrationResult reg = register_points(keypoints, map_, T_pred, opt, gp);
 
   adaptive_.update(T_pred.inverse() * reg.pose);
@@ -134,6 +136,7 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
   out.correspondences = reg.correspondences;
   out.threshold = sigma;
   out.beta = reg.beta;
+  out.gravity_term = gp.enabled;
   poses_.push_back(reg.pose), times_.push_back(t_end);
   while (!imu_.empty() && imu_.front().t < t_end - 1.0) imu_.pop_front();
   return out;

@@ -72,7 +72,7 @@ RegistrationResult register_points(const std::vector<Eigen::Vector3d>& keypoints
     Matrix6d H = acc.H * inv_n;
     Vector6d b = acc.b * inv_n;
     if (gravity.enabled && out.beta > 0.0) {
-      const double wg = 1.0 / std::max(out.beta, 1e-12);
+      const double wg = gravity.weight / std::max(out.beta, 1e-12);
       const Eigen::Vector3d Ra = T.so3() * gravity.acc_B;
       const Eigen::Vector3d r = Ra + gravity.g_N;  // eq. 13
       Eigen::Matrix<double, 3, 6> J = Eigen::Matrix<double, 3, 6>::Zero();

@@ -173,3 +173,41 @@ TEST(Cli, EvalTrajectoryReproducesEvo) {
   EXPECT_EQ(r.code, 1);
   expect_one_error_line(r);
 }
+
+TEST(Cli, OdometryOnASimulatedSequenceWritesTrajectoryAndReport) {
+  sylva::testing::TempDir dir;
+  const std::string seq = dir.file("seq"), out = dir.file("out");
+  ASSERT_EQ(run("simulate --preset backpack-forest --frames 30 --seed 5 --out " + q(seq)).code, 0);
+  Result r = run("odometry " + q(seq) + " --out " + q(out));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto rep = nlohmann::json::parse(sylva::testing::slurp(std::filesystem::path(out) / "report.json"));
+  EXPECT_EQ(rep["frames"], 30);
+  EXPECT_GT(rep["hz"].get<double>(), 0.0);
+  for (const char* k : {"mean", "p50", "p95", "max"}) EXPECT_TRUE(rep["timing_ms"]["odometry"].contains(k));
+  // 30 frames of a walk that starts with 2 s at rest: a few decimetres at most.
+  EXPECT_LT(rep["odometry"]["ate_rmse_m"].get<double>(), 0.2);
+  EXPECT_GT(rep["peak_rss_mb"].get<double>(), 0.0);
+  const auto traj = nlohmann::json::parse(run("info " + q(out + "/trajectory.tum") + " --json").out);
+  EXPECT_EQ(traj["poses"], 30);
+  r = run("odometry " + q(seq) + " --out " + q(out) + " --no-imu");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("LiDAR only"), std::string::npos);
+  // A typo in the config is named.
+  sylva::testing::spit(dir.file("bad.yaml"), "voxel_sise: 1\n");
+  r = run("odometry " + q(seq) + " --out " + q(out) + " --config " + q(dir.file("bad.yaml")));
+  EXPECT_EQ(r.code, 1);
+  expect_one_error_line(r);
+  EXPECT_NE(r.err.find("voxel_sise"), std::string::npos);
+}
+
+TEST(Cli, OdometryOnTheRealKittiScans) {
+  SYLVA_REQUIRE_DATA("kitti00/velodyne/000005.bin");
+  sylva::testing::TempDir dir;
+  const Result r = run("odometry " + q(data("kitti00")) + " --out " + q(dir.file("o")));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto t = nlohmann::json::parse(run("info " + q(dir.file("o") + "/trajectory.tum") + " --json").out);
+  EXPECT_EQ(t["poses"], 6);
+  // The car drives forward ~0.7 m per frame (shared/data/README.md): 5 steps of 0.5-1.0 m.
+  EXPECT_GT(t["path_length_m"].get<double>(), 2.5);
+  EXPECT_LT(t["path_length_m"].get<double>(), 5.0);
+}

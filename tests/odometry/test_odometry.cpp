@@ -2,7 +2,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -271,7 +270,6 @@ class EndToEnd : public ::testing::Test {
     sim::Preset preset;
     std::vector<PointCloud> scans;
     std::vector<ImuSample> imu;
-    std::vector<std::function<SE3(double)>> unused;
     std::unique_ptr<sim::PlatformTrajectory> traj;
   };
   static Data* data_;
@@ -306,12 +304,12 @@ class EndToEnd : public ::testing::Test {
   static double run(bool use_imu, double* path_length) {
     OdometryConfig cfg;
     cfg.use_imu = use_imu;
-    if (std::getenv("SYLVA_ODOM_NOGRAV")) cfg.gravity_regularisation = false;
     LidarInertialOdometry odo(cfg, data_->preset.T_base_lidar, data_->preset.T_base_imu);
     std::size_t next = 0;
     double total_s = 0.0, max_err = 0.0, err = 0.0;
     int gaps = 0;
     double iters = 0, kps = 0, pts = 0;
+    int grav = 0;
     SE3 align;
     *path_length = 0.0;
     Vector3d prev_gt = Vector3d::Zero();
@@ -324,6 +322,7 @@ class EndToEnd : public ::testing::Test {
       const FrameResult r = odo.register_frame(scan, imu);
       total_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       gaps += r.imu_gap;
+      grav += r.gravity_term;
       iters += r.iterations, kps += double(r.keypoints.size()), pts += double(r.deskewed.size());
       const SE3 gt = data_->traj->at(r.time).pose;
       if (k == 0) align = gt * r.pose.inverse(), prev_gt = gt.translation();
@@ -331,14 +330,13 @@ class EndToEnd : public ::testing::Test {
       prev_gt = gt.translation();
       err = ((align * r.pose).translation() - gt.translation()).norm();
       max_err = std::max(max_err, err);
-      if (std::getenv("SYLVA_ODOM_VERBOSE")) std::printf("k=%zu err=%.3f it=%d imu=%d beta=%.4g thr=%.3f n=%zu\n", k, err, r.iterations, int(r.imu_used), r.beta, r.threshold, r.correspondences);
     }
     EXPECT_EQ(gaps, 0);
     std::printf("[ odometry ] use_imu=%d: %zu frames, %.2f m, final error %.3f m, max %.3f m, %.1f ms/frame,"
-                " %.1f iterations, %.0f keypoints, %.0f points/frame\n",
+                " %.1f iterations, %.0f keypoints, %.0f points/frame, gravity term on %d frames\n",
                 int(use_imu), data_->scans.size(), *path_length, err, max_err,
                 1e3 * total_s / double(data_->scans.size()), iters / double(data_->scans.size()),
-                kps / double(data_->scans.size()), pts / double(data_->scans.size()));
+                kps / double(data_->scans.size()), pts / double(data_->scans.size()), grav);
     return err;
   }
 };

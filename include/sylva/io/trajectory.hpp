@@ -23,6 +23,8 @@ void write_tum(const std::string& path, const Trajectory& traj);
 // `times_path` (KITTI times.txt, one stamp per line) is optional; its line count
 // must match the poses.
 Trajectory read_kitti_poses(const std::string& path, const std::string& times_path = {});
+// KITTI times.txt: one stamp (s) a line, non-decreasing.
+std::vector<double> read_kitti_times(const std::string& times_path);
 Trajectory parse_kitti_poses(std::string_view text, const std::string& source);
 void write_kitti_poses(const std::string& path, const Trajectory& traj);
 

@@ -25,6 +25,7 @@ struct FrameResult {
   std::vector<Eigen::Vector3d> deskewed;   // range-filtered, deskewed, base frame at `time`
   std::vector<Eigen::Vector3d> keypoints;  // registration keypoints Q, base frame
   bool imu_used = false;     // prediction and deskew from the IMU motion model
+  bool gravity_term = false; // eq. 13 was applied (IMU used, |a_*| small)
   bool imu_gap = false;      // warning: IMU wanted but missing / gappy: constant velocity used
   bool first_frame = false;
   int iterations = 0;

@@ -16,6 +16,7 @@ struct GravityPrior {
   bool enabled = false;
   Eigen::Vector3d acc_B = Eigen::Vector3d::Zero();  // averaged specific force, base frame
   Eigen::Vector3d g_N = Eigen::Vector3d(0, 0, -9.81);
+  double weight = 1.0;  // extra factor on 1 / beta (1 = eq. 14 as written)
 };
 
 struct IcpOptions {

@@ -1,0 +1,169 @@
+#include "odometry_command.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "sylva/core/config.hpp"
+#include "sylva/core/error.hpp"
+#include "sylva/core/file_util.hpp"
+#include "sylva/eval/trajectory_metrics.hpp"
+#include "sylva/io/cloud_io.hpp"
+#include "sylva/io/kitti.hpp"
+#include "sylva/io/sequence.hpp"
+#include "sylva/io/trajectory.hpp"
+#include "sylva/odometry/odometry.hpp"
+
+namespace sylva::app {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// What the odometry needs of a recording, whatever its format.
+struct Input {
+  std::vector<std::string> scans;  // files, in order
+  std::vector<double> stamps;      // scan start times (KITTI: times.txt)
+  double period = 0.1;
+  std::vector<ImuSample> imu;
+  SE3 T_base_lidar, T_base_imu;
+  std::string gt;                  // TUM ground truth at scan ends, if any
+  bool sylva_sequence = false;
+};
+
+Input open_input(const std::string& path) {
+  Input in;
+  const io::FileKind kind = io::detect_kind(path);
+  if (kind == io::FileKind::SylvaSequence) {
+    const io::SequenceMeta meta = io::read_sequence_meta(path);
+    in.sylva_sequence = true;
+    for (int k = 0; k < meta.frames; ++k) in.scans.push_back(io::sequence_scan_path(path, k));
+    in.period = 1.0 / meta.lidar.rate_hz;
+    in.T_base_lidar = io::from_pose_array(meta.lidar.T_base_lidar);
+    in.T_base_imu = io::from_pose_array(meta.imu.T_base_imu);
+    const fs::path imu = fs::path(path) / "imu.csv";
+    if (fs::exists(imu)) in.imu = io::read_imu_csv(imu.string());
+    const fs::path gt = fs::path(path) / "gt" / "poses_scan_end.tum";
+    if (fs::exists(gt)) in.gt = gt.string();
+  } else if (kind == io::FileKind::KittiSequence) {
+    // KITTI: no IMU, no per-point time (scans are already deskewed by the dataset's tools).
+    for (const auto& e : fs::directory_iterator(fs::path(path) / "velodyne"))
+      if (e.path().extension() == ".bin") in.scans.push_back(e.path().string());
+    std::sort(in.scans.begin(), in.scans.end());
+    const fs::path times = fs::path(path) / "times.txt";
+    if (fs::exists(times)) in.stamps = io::read_kitti_times(times.string());
+  } else {
+    throw Error(std::string("odometry reads a sylva sequence or a KITTI sequence directory, not a ") +
+                    io::to_string(kind),
+                path);
+  }
+  if (in.scans.empty()) throw Error("the sequence holds no scans", path);
+  return in;
+}
+
+json stats_ms(std::vector<double> v) {
+  if (v.empty()) return json::object();
+  std::sort(v.begin(), v.end());
+  double sum = 0;
+  for (double x : v) sum += x;
+  auto pct = [&](double p) { return v[std::min(v.size() - 1, std::size_t(p * (v.size() - 1) + 0.5))]; };
+  return {{"mean", sum / v.size()}, {"p50", pct(0.5)}, {"p95", pct(0.95)}, {"max", v.back()}};
+}
+
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+}  // namespace
+
+int run_odometry(const OdometryArgs& args) {
+  using clock = std::chrono::steady_clock;
+  const auto t_begin = clock::now();
+  odometry::OdometryConfig config;
+  if (!args.config.empty()) config = load_config<odometry::OdometryConfig>(args.config);
+  if (args.no_imu) config.use_imu = false;
+  const Input in = open_input(args.input);
+  if (in.imu.empty()) config.use_imu = false;
+  std::error_code ec;
+  fs::create_directories(args.out, ec);
+  if (ec) throw Error("cannot create output directory: " + ec.message(), args.out);
+
+  odometry::LidarInertialOdometry lio(config, in.T_base_lidar, in.T_base_imu);
+  std::vector<double> t_odometry, t_total;
+  std::size_t imu_next = 0, gaps = 0, gravity_frames = 0, iterations = 0;
+  for (std::size_t k = 0; k < in.scans.size(); ++k) {
+    const auto t0 = clock::now();
+    PointCloud scan = in.sylva_sequence ? io::read_sequence_scan(args.input, int(k)).cloud
+                                        : io::read_kitti_bin(in.scans[k]).cloud;
+    if (!in.sylva_sequence) scan.stamp = k < in.stamps.size() ? in.stamps[k] : double(k) * in.period;
+    remove_non_finite(scan);
+    // IMU samples up to this scan's end.
+    const double t_end = scan.stamp + (scan.has_time() ? *std::max_element(scan.time.begin(), scan.time.end()) : 0.0);
+    std::vector<ImuSample> imu;
+    while (imu_next < in.imu.size() && in.imu[imu_next].t <= t_end + 1e-9) imu.push_back(in.imu[imu_next++]);
+    const auto t1 = clock::now();
+    const odometry::FrameResult r = lio.register_frame(scan, config.use_imu ? imu : std::vector<ImuSample>{});
+    const auto t2 = clock::now();
+    gaps += r.imu_gap ? 1 : 0;
+    gravity_frames += r.gravity_term ? 1 : 0;
+    iterations += std::size_t(std::max(r.iterations, 0));
+    t_odometry.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    t_total.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
+    if (args.progress) std::fprintf(stderr, "\rodometry: frame %zu/%zu", k + 1, in.scans.size());
+  }
+  if (args.progress) std::fprintf(stderr, "\n");
+  const double wall_s = std::chrono::duration<double>(clock::now() - t_begin).count();
+
+  io::Trajectory est;
+  est.stamps = lio.times();
+  est.poses = lio.poses();
+  io::write_tum((fs::path(args.out) / "trajectory.tum").string(), est);
+  io::write_kitti_poses((fs::path(args.out) / "trajectory.kitti").string(), est);
+
+  json report;
+  report["sylva_version"] = SYLVA_VERSION;
+  report["input"] = args.input;
+  report["frames"] = in.scans.size();
+  report["timing_ms"] = {{"odometry", stats_ms(t_odometry)}, {"total", stats_ms(t_total)}};
+  report["hz"] = double(in.scans.size()) / wall_s;
+  report["imu"] = {{"used", config.use_imu}, {"gap_frames", gaps}, {"gravity_term_frames", gravity_frames}};
+  report["icp"] = {{"iterations_mean", double(iterations) / double(in.scans.size())},
+                   {"local_map_voxels", lio.local_map().num_voxels()},
+                   {"local_map_points", lio.local_map().num_points()}};
+  if (!in.gt.empty()) {
+    const io::Trajectory gt = io::read_tum(in.gt);
+    eval::MetricsOptions opt;
+    opt.align = eval::Alignment::SE3;
+    const eval::TrajectoryMetrics m = eval::evaluate(gt, est, opt);
+    const json j = eval::to_json(m);
+    report["odometry"] = {{"ate_rmse_m", j["ate_rmse_m"]},
+                          {"rpe_percent", j["rpe_percent"]},
+                          {"rpe_percent_by_length", j["rpe_percent_by_length"]},
+                          {"path_length_m", j["path_length_m"]},
+                          {"rpe_delta_m", j["rpe_delta_m"]},
+                          {"rpe", j["rpe"]},
+                          {"ate", j["ate"]}};
+  }
+  report["peak_rss_mb"] = peak_rss_mb();
+  write_file_atomic((fs::path(args.out) / "report.json").string(), report.dump(2) + "\n");
+
+  std::printf("sylva odometry: %zu frames, %.1f Hz end to end, odometry %.1f ms/frame (p95 %.1f)%s\n",
+              in.scans.size(), report["hz"].get<double>(), report["timing_ms"]["odometry"]["mean"].get<double>(),
+              report["timing_ms"]["odometry"]["p95"].get<double>(), config.use_imu ? " with IMU" : " LiDAR only");
+  if (report.contains("odometry"))
+    std::printf("  ATE %.3f m (SE(3) aligned), RPE %.2f %% over %.1f m\n",
+                report["odometry"]["ate_rmse_m"].get<double>(), report["odometry"]["rpe_percent"].get<double>(),
+                report["odometry"]["path_length_m"].get<double>());
+  if (gaps) std::fprintf(stderr, "sylva: warning: %zu frames had IMU gaps (constant velocity used)\n", gaps);
+  return 0;
+}
+
+}  // namespace sylva::app
