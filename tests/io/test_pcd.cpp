@@ -2,6 +2,7 @@
 // shared data, so every input here is built independently of the reader (the
 // LZF stream included, encoded by hand, never by a compressor of ours).
 #include "sylva/io/pcd.hpp"
+#include "sylva/io/ply.hpp"
 
 #include <bit>
 #include <cmath>
@@ -561,3 +562,29 @@ TEST(PcdWrite, LeavesNoTempFileAndKeepsOldFileOnError) {
 }
 
 }  // namespace
+
+// No PCD file is among the shared recordings: the real RELLIS-3D scan, written as PCD,
+// stands in for one (values must survive, corrupted copies must be errors).
+TEST(PcdReal, RellisScanAsPcdAndCorruptedCopies) {
+  SYLVA_REQUIRE_DATA("rellis3d/frame000104-1581624663_170.ply");
+  const sylva::PointCloud ply =
+      sylva::io::read_ply(sylva::testing::data("rellis3d/frame000104-1581624663_170.ply").string()).cloud;
+  TempDir dir;
+  for (const auto kind : {PcdData::Ascii, PcdData::Binary}) {
+    const std::string path = dir.file(kind == PcdData::Ascii ? "a.pcd" : "b.pcd");
+    sylva::io::write_pcd(path, ply, kind);
+    const sylva::PointCloud pcd = read_pcd(path).cloud;
+    ASSERT_EQ(pcd.size(), 131072u);
+    for (std::size_t i = 0; i < ply.size(); i += 997) {
+      EXPECT_EQ(pcd.xyz[i], ply.xyz[i]);
+      EXPECT_EQ(pcd.time[i], ply.time[i]);
+      EXPECT_EQ(pcd.ring[i], ply.ring[i]);
+      EXPECT_EQ(pcd.extra("range")->values[i], ply.extra("range")->values[i]);
+    }
+    const std::string bytes = sylva::testing::slurp(path);
+    const std::string cut = sylva::testing::truncated_copy(path, bytes.size() - 100, dir, "cut.pcd");
+    EXPECT_THROW(read_pcd(cut), sylva::Error);
+    const std::string head = sylva::testing::truncated_copy(path, 60, dir, "head.pcd");
+    EXPECT_THROW(read_pcd(head), sylva::Error);
+  }
+}
