@@ -1,6 +1,7 @@
 // The local voxel map (D4.4 §2.2.2, KISS-ICP VoxelHashMap).
 #include "sylva/odometry/voxel_hash_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -9,15 +10,61 @@
 namespace sylva::odometry {
 
 VoxelHashMap::VoxelHashMap(double voxel_size, double max_distance, int max_points_per_voxel)
-    : voxel_size_(voxel_size), max_distance_(max_distance), max_points_per_voxel_(max_points_per_voxel) {
+    : voxel_size_(voxel_size),
+      max_distance_(max_distance),
+      max_points_per_voxel_(max_points_per_voxel),
+      cap_(std::size_t(std::clamp(max_points_per_voxel, 1, 65535))) {
   const double spacing = voxel_size / std::sqrt(double(std::max(1, max_points_per_voxel)));
   min_sq_spacing_ = spacing * spacing;
+  rebuild_table(0);
+}
+
+void VoxelHashMap::clear() {
+  keys_.clear();
+  counts_.clear();
+  points_.clear();
+  rebuild_table(0);
 }
 
 std::size_t VoxelHashMap::num_points() const {
   std::size_t n = 0;
-  for (const auto& [k, v] : map_) n += v.size();
+  for (auto c : counts_) n += c;
   return n;
+}
+
+void VoxelHashMap::rebuild_table(std::size_t min_capacity) {
+  std::size_t size = 1024;
+  while (size < 2 * std::max(min_capacity, keys_.size())) size *= 2;
+  table_.assign(size, Slot{});
+  const std::size_t mask = size - 1;
+  for (std::size_t v = 0; v < keys_.size(); ++v) {
+    std::size_t i = VoxelKeyHash{}(keys_[v]) & mask;
+    while (table_[i].voxel >= 0) i = (i + 1) & mask;
+    table_[i] = Slot{keys_[v], std::int32_t(v)};
+  }
+}
+
+std::int32_t VoxelHashMap::find(const Eigen::Vector3i& key) const {
+  const std::size_t mask = table_.size() - 1;
+  for (std::size_t i = VoxelKeyHash{}(key) & mask;; i = (i + 1) & mask) {
+    const Slot& s = table_[i];
+    if (s.voxel < 0) return -1;
+    if (s.key == key) return s.voxel;
+  }
+}
+
+std::int32_t VoxelHashMap::find_or_add(const Eigen::Vector3i& key) {
+  if (const std::int32_t v = find(key); v >= 0) return v;
+  if (2 * (keys_.size() + 1) > table_.size()) rebuild_table(keys_.size() + 1);
+  const std::int32_t v = std::int32_t(keys_.size());
+  keys_.push_back(key);
+  counts_.push_back(0);
+  points_.resize(points_.size() + cap_);
+  const std::size_t mask = table_.size() - 1;
+  std::size_t i = VoxelKeyHash{}(key) & mask;
+  while (table_[i].voxel >= 0) i = (i + 1) & mask;
+  table_[i] = Slot{key, v};
+  return v;
 }
 
 void VoxelHashMap::update(const std::vector<Eigen::Vector3d>& points, const SE3& pose) {
@@ -28,37 +75,43 @@ void VoxelHashMap::update(const std::vector<Eigen::Vector3d>& points, const SE3&
 }
 
 void VoxelHashMap::add_points(const std::vector<Eigen::Vector3d>& points) {
-  const std::size_t cap = std::size_t(std::max(1, max_points_per_voxel_));
   for (const auto& p : points) {
-    auto& voxel = map_[voxel_of(p, voxel_size_)];
-    if (voxel.size() >= cap) continue;
+    const std::int32_t v = find_or_add(voxel_of(p, voxel_size_));
+    std::uint16_t& n = counts_[v];
+    if (n >= cap_) continue;
+    const Eigen::Vector3d* block = &points_[std::size_t(v) * cap_];
     bool far_enough = true;
-    for (const auto& q : voxel)
-      if ((q - p).squaredNorm() < min_sq_spacing_) {
-        far_enough = false;
-        break;
-      }
-    if (far_enough) {
-      if (voxel.empty()) voxel.reserve(cap);
-      voxel.push_back(p);
-    }
+    for (std::uint16_t k = 0; k < n && far_enough; ++k) far_enough = (block[k] - p).squaredNorm() >= min_sq_spacing_;
+    if (far_enough) points_[std::size_t(v) * cap_ + n++] = p;
   }
 }
 
 void VoxelHashMap::remove_far(const Eigen::Vector3d& origin) {
+  // Compact in order (deterministic), then re-index the table once.
   const double d2 = max_distance_ * max_distance_;
-  for (auto it = map_.begin(); it != map_.end();) {
-    if (it->second.empty() || (it->second.front() - origin).squaredNorm() > d2)
-      it = map_.erase(it);
-    else
-      ++it;
+  std::size_t kept = 0;
+  for (std::size_t v = 0; v < keys_.size(); ++v) {
+    if (counts_[v] == 0 || (points_[v * cap_] - origin).squaredNorm() > d2) continue;
+    if (kept != v) {
+      keys_[kept] = keys_[v];
+      counts_[kept] = counts_[v];
+      std::copy_n(points_.begin() + std::ptrdiff_t(v * cap_), counts_[v], points_.begin() + std::ptrdiff_t(kept * cap_));
+    }
+    ++kept;
   }
+  if (kept == keys_.size()) return;
+  keys_.resize(kept);
+  counts_.resize(kept);
+  points_.resize(kept * cap_);
+  rebuild_table(kept);
 }
 
 std::vector<Eigen::Vector3d> VoxelHashMap::point_cloud() const {
   std::vector<Eigen::Vector3d> out;
   out.reserve(num_points());
-  for (const auto& [k, v] : map_) out.insert(out.end(), v.begin(), v.end());
+  for (std::size_t v = 0; v < keys_.size(); ++v)
+    out.insert(out.end(), points_.begin() + std::ptrdiff_t(v * cap_),
+               points_.begin() + std::ptrdiff_t(v * cap_ + counts_[v]));
   return out;
 }
 
@@ -66,16 +119,32 @@ std::pair<Eigen::Vector3d, double> VoxelHashMap::closest_neighbor(const Eigen::V
   const Eigen::Vector3i c = voxel_of(q, voxel_size_);
   Eigen::Vector3d best = Eigen::Vector3d::Zero();
   double best_d2 = std::numeric_limits<double>::infinity();
+  // The query's own voxel first, then the 26 around it; a neighbour whose cube is farther
+  // than the best point so far cannot hold a closer one and is skipped before its lookup.
+  // Same answer as scanning all 27, a fraction of the work once a close point is found.
+  const Eigen::Vector3d lo = c.cast<double>() * voxel_size_;  // corner of the query's voxel
+  const Eigen::Vector3d below = q - lo, above = lo + Eigen::Vector3d::Constant(voxel_size_) - q;
+  auto visit = [&](int dx, int dy, int dz) {
+    const int d[3] = {dx, dy, dz};
+    double box2 = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double gap = d[a] < 0 ? below[a] : d[a] > 0 ? above[a] : 0.0;
+      box2 += gap * gap;
+    }
+    if (box2 >= best_d2) return;
+    const std::int32_t v = find(Eigen::Vector3i(c.x() + dx, c.y() + dy, c.z() + dz));
+    if (v < 0) return;
+    const Eigen::Vector3d* block = &points_[std::size_t(v) * cap_];
+    for (std::uint16_t k = 0; k < counts_[v]; ++k) {
+      const double d2 = (block[k] - q).squaredNorm();
+      if (d2 < best_d2) best_d2 = d2, best = block[k];
+    }
+  };
+  visit(0, 0, 0);
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) {
-        const auto it = map_.find(Eigen::Vector3i(c.x() + dx, c.y() + dy, c.z() + dz));
-        if (it == map_.end()) continue;
-        for (const auto& p : it->second) {
-          const double d2 = (p - q).squaredNorm();
-          if (d2 < best_d2) best_d2 = d2, best = p;
-        }
-      }
+      for (int dz = -1; dz <= 1; ++dz)
+        if (dx || dy || dz) visit(dx, dy, dz);
   return {best, std::sqrt(best_d2)};
 }
 

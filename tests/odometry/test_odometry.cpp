@@ -352,3 +352,37 @@ TEST_F(EndToEnd, WithoutImu) {
   double len = 0;
   EXPECT_LT(run(false, &len), 0.3);
 }
+
+TEST(VoxelHashMap, NearestNeighbourMatchesBruteForce) {
+  // Dense reference: whenever the true nearest map point is closer than one voxel, it lies
+  // in the 27 voxels searched, so the pruned search must find exactly that distance.
+  std::mt19937_64 g(3);
+  auto u = [&](double a, double b) { return a + (b - a) * double(g() >> 11) * 0x1.0p-53; };
+  VoxelHashMap map(0.5, 3.0, 20);  // prune radius 3 m, used at the end
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 20000; ++i) pts.emplace_back(u(-5, 5), u(-5, 5), u(-1, 1));
+  map.add_points(pts);
+  const std::vector<Eigen::Vector3d> stored = map.point_cloud();
+  ASSERT_EQ(stored.size(), map.num_points());
+  int checked = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d q(u(-6, 6), u(-6, 6), u(-1.5, 1.5));
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& p : stored) best = std::min(best, (p - q).norm());
+    const auto [nn, d] = map.closest_neighbor(q);
+    if (best < 0.5) {
+      EXPECT_DOUBLE_EQ(d, best);
+      EXPECT_DOUBLE_EQ((nn - q).norm(), best);
+      ++checked;
+    } else {
+      EXPECT_GE(d, best);
+    }
+  }
+  EXPECT_GT(checked, 1000);
+  // Pruning keeps the map consistent: far voxels go, near ones stay searchable.
+  const std::size_t before = map.num_voxels();
+  map.remove_far(Eigen::Vector3d(4, 4, 0));
+  EXPECT_LT(map.num_voxels(), before / 2);
+  EXPECT_GT(map.num_voxels(), 0u);
+  for (const auto& p : map.point_cloud()) EXPECT_EQ(map.closest_neighbor(p).second, 0.0);
+}

@@ -1,9 +1,14 @@
 #pragma once
 // The local map M of D4.4 §2.2.2: a voxel hash map with a bounded number of points
 // per voxel (KISS-ICP), pruned by distance from the current position.
+//
+// Layout for the nearest-neighbour search, which is most of the odometry's time:
+// an open-addressing table whose slots hold the voxel key and its index (one cache
+// line per probe), and each voxel's points in one contiguous block of the point
+// arena. std::unordered_map<key, std::vector> cost three dependent cache misses per
+// probed voxel and made a 1 M-point map 5x slower (docs/RESULTS.md).
 #include <cstddef>
 #include <cstdint>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -30,9 +35,9 @@ class VoxelHashMap {
  public:
   VoxelHashMap(double voxel_size, double max_distance, int max_points_per_voxel);
 
-  void clear() { map_.clear(); }
-  bool empty() const { return map_.empty(); }
-  std::size_t num_voxels() const { return map_.size(); }
+  void clear();
+  bool empty() const { return keys_.empty(); }
+  std::size_t num_voxels() const { return keys_.size(); }
   std::size_t num_points() const;
   double voxel_size() const { return voxel_size_; }
 
@@ -53,7 +58,19 @@ class VoxelHashMap {
   double voxel_size_, max_distance_;
   int max_points_per_voxel_;
   double min_sq_spacing_;
-  std::unordered_map<Eigen::Vector3i, std::vector<Eigen::Vector3d>, VoxelKeyHash> map_;
+  struct Slot {
+    Eigen::Vector3i key;
+    std::int32_t voxel = -1;  // index into keys_/counts_, -1 = empty slot
+  };
+  std::int32_t find(const Eigen::Vector3i& key) const;
+  std::int32_t find_or_add(const Eigen::Vector3i& key);
+  void rebuild_table(std::size_t min_capacity);
+
+  std::size_t cap_;                     // points per voxel
+  std::vector<Eigen::Vector3i> keys_;   // per voxel, in insertion order
+  std::vector<std::uint16_t> counts_;   // per voxel
+  std::vector<Eigen::Vector3d> points_; // voxel v's points at [v * cap_, v * cap_ + counts_[v])
+  std::vector<Slot> table_;             // power-of-two size, load <= 1/2, linear probing
 };
 
 }  // namespace sylva::odometry
