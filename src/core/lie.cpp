@@ -35,6 +35,12 @@ SO3 SO3::exp(const Eigen::Vector3d& phi) {
   return SO3(Eigen::Quaterniond(std::cos(half), k * phi.x(), k * phi.y(), k * phi.z()));
 }
 
+SO3 SO3::from_rpy(double roll, double pitch, double yaw) {
+  return SO3(Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX())));
+}
+
 Eigen::Vector3d SO3::log() const {
   // q and -q are the same rotation: take w >= 0 so the angle is in [0, pi].
   Eigen::Quaterniond q = q_;

@@ -14,8 +14,7 @@ SO3 gravity_aligned_rotation(const Eigen::Vector3d& a) {
   // roll = atan2(a_y, a_z), pitch = atan2(-a_x, |a_yz|), yaw = 0; R = Ry(pitch) Rx(roll).
   const double roll = std::atan2(a.y(), a.z());
   const double pitch = std::atan2(-a.x(), std::hypot(a.y(), a.z()));
-  return SO3(Eigen::Quaterniond(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX())));
+  return SO3::from_rpy(roll, pitch, 0.0);
 }
 
 LidarInertialOdometry::LidarInertialOdometry(const OdometryConfig& config, const SE3& T_base_lidar,

@@ -21,10 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 SE3 pose(double x, double y, double z, double roll = 0, double pitch = 0, double yaw = 0) {
-  const Eigen::Quaterniond q = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX());
-  return SE3(q, Eigen::Vector3d(x, y, z));
+  return SE3(SO3::from_rpy(roll, pitch, yaw), Eigen::Vector3d(x, y, z));
 }
 
 // Camera optical frame (z forward, x right, y down) looking along base +x, pitched down.

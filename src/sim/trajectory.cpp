@@ -59,12 +59,6 @@ double smoothstep_integral(double x) {
 
 double wrap_pi(double a) { return std::remainder(a, 2.0 * kPi); }
 
-// R = Rz(yaw) Ry(pitch) Rx(roll).
-Eigen::Quaterniond rpy_to_quaternion(const Eigen::Vector3d& rpy) {
-  return Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-         Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
-}
-
 // Base-frame angular rate from ZYX Euler rates (R^T dR/dt = [omega]x) and its analytic derivative.
 void euler_rates(const Eigen::Vector3d& e, const Eigen::Vector3d& de, const Eigen::Vector3d& dde,
                  Eigen::Vector3d& omega, Eigen::Vector3d& alpha) {
@@ -209,7 +203,7 @@ MotionState PlatformTrajectory::at(double t) const {
 
   MotionState s;
   s.t = t;
-  s.pose = SE3(rpy_to_quaternion(e), p);
+  s.pose = SE3(SO3::from_rpy(e.x(), e.y(), e.z()), p);
   s.velocity = v;
   s.acceleration = a;
   euler_rates(e, de, dde, s.omega, s.alpha);

@@ -140,3 +140,11 @@ TEST(SE3, InterpolateEndpointsAndConstantTwist) {
   const SE3 mid = interpolate(SE3(), Y, 0.5);
   EXPECT_NEAR(mid.so3().log().z(), M_PI / 4, 1e-12);
 }
+
+TEST(SO3, FromRpyIsZyx) {
+  const double r = 0.3, p = -0.7, y = 2.1;
+  const Eigen::Matrix3d expected = Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+                                   Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                                   Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_LT((SO3::from_rpy(r, p, y).matrix() - expected).cwiseAbs().maxCoeff(), 1e-12);
+}

@@ -21,6 +21,8 @@ class SO3 {
   // Projects R onto the nearest rotation (handles slightly non-orthonormal input).
   static SO3 from_matrix(const Eigen::Matrix3d& R);
   static SO3 exp(const Eigen::Vector3d& phi);
+  // R = Rz(yaw) Ry(pitch) Rx(roll) (ZYX Euler angles, radians; roll about x, pitch about y).
+  static SO3 from_rpy(double roll, double pitch, double yaw);
   // Rotation vector with angle in [0, pi]; well conditioned near 0 and near pi.
   Eigen::Vector3d log() const;
 
