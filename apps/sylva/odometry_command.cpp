@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -27,14 +28,14 @@ using nlohmann::json;
 namespace {
 
 // What the odometry needs of a recording, whatever its format.
+// New readers (bags, pcap) add a branch to open_input that fills `frames` and `load_scan`.
 struct Input {
-  std::vector<std::string> scans;  // files, in order
-  std::vector<double> stamps;      // scan start times (KITTI: times.txt)
+  std::size_t frames = 0;
+  std::function<PointCloud(std::size_t)> load_scan;  // scan k with `stamp` set, in order
   double period = 0.1;
   std::vector<ImuSample> imu;
   SE3 T_base_lidar, T_base_imu;
   std::string gt;                  // TUM ground truth at scan ends, if any
-  bool sylva_sequence = false;
 };
 
 Input open_input(const std::string& path) {
@@ -42,8 +43,8 @@ Input open_input(const std::string& path) {
   const io::FileKind kind = io::detect_kind(path);
   if (kind == io::FileKind::SylvaSequence) {
     const io::SequenceMeta meta = io::read_sequence_meta(path);
-    in.sylva_sequence = true;
-    for (int k = 0; k < meta.frames; ++k) in.scans.push_back(io::sequence_scan_path(path, k));
+    in.frames = std::size_t(meta.frames);
+    in.load_scan = [path](std::size_t k) { return io::read_sequence_scan(path, int(k)).cloud; };
     in.period = 1.0 / meta.lidar.rate_hz;
     in.T_base_lidar = io::from_pose_array(meta.lidar.T_base_lidar);
     in.T_base_imu = io::from_pose_array(meta.imu.T_base_imu);
@@ -53,17 +54,25 @@ Input open_input(const std::string& path) {
     if (fs::exists(gt)) in.gt = gt.string();
   } else if (kind == io::FileKind::KittiSequence) {
     // KITTI: no IMU, no per-point time (scans are already deskewed by the dataset's tools).
+    std::vector<std::string> scans;
     for (const auto& e : fs::directory_iterator(fs::path(path) / "velodyne"))
-      if (e.path().extension() == ".bin") in.scans.push_back(e.path().string());
-    std::sort(in.scans.begin(), in.scans.end());
+      if (e.path().extension() == ".bin") scans.push_back(e.path().string());
+    std::sort(scans.begin(), scans.end());
+    std::vector<double> stamps;
     const fs::path times = fs::path(path) / "times.txt";
-    if (fs::exists(times)) in.stamps = io::read_kitti_times(times.string());
+    if (fs::exists(times)) stamps = io::read_kitti_times(times.string());
+    in.frames = scans.size();
+    in.load_scan = [scans, stamps, period = in.period](std::size_t k) {
+      PointCloud c = io::read_kitti_bin(scans[k]).cloud;
+      c.stamp = k < stamps.size() ? stamps[k] : double(k) * period;
+      return c;
+    };
   } else {
     throw Error(std::string("odometry reads a sylva sequence or a KITTI sequence directory, not a ") +
                     io::to_string(kind),
                 path);
   }
-  if (in.scans.empty()) throw Error("the sequence holds no scans", path);
+  if (in.frames == 0) throw Error("the sequence holds no scans", path);
   return in;
 }
 
@@ -99,11 +108,9 @@ int run_odometry(const OdometryArgs& args) {
   odometry::LidarInertialOdometry lio(config, in.T_base_lidar, in.T_base_imu);
   std::vector<double> t_odometry, t_total;
   std::size_t imu_next = 0, gaps = 0, gravity_frames = 0, iterations = 0;
-  for (std::size_t k = 0; k < in.scans.size(); ++k) {
+  for (std::size_t k = 0; k < in.frames; ++k) {
     const auto t0 = clock::now();
-    PointCloud scan = in.sylva_sequence ? io::read_sequence_scan(args.input, int(k)).cloud
-                                        : io::read_kitti_bin(in.scans[k]).cloud;
-    if (!in.sylva_sequence) scan.stamp = k < in.stamps.size() ? in.stamps[k] : double(k) * in.period;
+    PointCloud scan = in.load_scan(k);
     remove_non_finite(scan);
     // IMU samples up to this scan's end.
     const double t_end = scan.stamp + (scan.has_time() ? *std::max_element(scan.time.begin(), scan.time.end()) : 0.0);
@@ -117,7 +124,7 @@ int run_odometry(const OdometryArgs& args) {
     iterations += std::size_t(std::max(r.iterations, 0));
     t_odometry.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
     t_total.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
-    if (args.progress) std::fprintf(stderr, "\rodometry: frame %zu/%zu", k + 1, in.scans.size());
+    if (args.progress) std::fprintf(stderr, "\rodometry: frame %zu/%zu", k + 1, in.frames);
   }
   if (args.progress) std::fprintf(stderr, "\n");
   const double wall_s = std::chrono::duration<double>(clock::now() - t_begin).count();
@@ -131,11 +138,11 @@ int run_odometry(const OdometryArgs& args) {
   json report;
   report["sylva_version"] = SYLVA_VERSION;
   report["input"] = args.input;
-  report["frames"] = in.scans.size();
+  report["frames"] = in.frames;
   report["timing_ms"] = {{"odometry", stats_ms(t_odometry)}, {"total", stats_ms(t_total)}};
-  report["hz"] = double(in.scans.size()) / wall_s;
+  report["hz"] = double(in.frames) / wall_s;
   report["imu"] = {{"used", config.use_imu}, {"gap_frames", gaps}, {"gravity_term_frames", gravity_frames}};
-  report["icp"] = {{"iterations_mean", double(iterations) / double(in.scans.size())},
+  report["icp"] = {{"iterations_mean", double(iterations) / double(in.frames)},
                    {"local_map_voxels", lio.local_map().num_voxels()},
                    {"local_map_points", lio.local_map().num_points()}};
   if (!in.gt.empty()) {
@@ -156,7 +163,7 @@ int run_odometry(const OdometryArgs& args) {
   write_file_atomic((fs::path(args.out) / "report.json").string(), report.dump(2) + "\n");
 
   std::printf("sylva odometry: %zu frames, %.1f Hz end to end, odometry %.1f ms/frame (p95 %.1f)%s\n",
-              in.scans.size(), report["hz"].get<double>(), report["timing_ms"]["odometry"]["mean"].get<double>(),
+              in.frames, report["hz"].get<double>(), report["timing_ms"]["odometry"]["mean"].get<double>(),
               report["timing_ms"]["odometry"]["p95"].get<double>(), config.use_imu ? " with IMU" : " LiDAR only");
   if (report.contains("odometry"))
     std::printf("  ATE %.3f m (SE(3) aligned), RPE %.2f %% over %.1f m\n",
