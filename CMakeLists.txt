@@ -39,12 +39,16 @@ find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# OpenVDB 10 (Debian) ships only a find module; TBB::tbb is already defined above.
+list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
 
 add_subdirectory(src/core)
 add_subdirectory(src/io)
 add_subdirectory(src/sim)
 add_subdirectory(src/eval)
 add_subdirectory(src/odometry)
+add_subdirectory(src/map)
 add_subdirectory(apps/sylva)
 
 if(SYLVA_BUILD_TESTS)

@@ -1,0 +1,30 @@
+#pragma once
+// Settings of the occupancy + traversability map (D4.4 §4), defaults as OctoMap's.
+#include <cmath>
+
+namespace sylva::map {
+
+struct MapConfig {
+  double voxel_size = 0.1;  // m; 0.05 works too (memory grows ~8x)
+  double max_range = 30.0;  // m; longer rays carve free space up to here and add no hit (OctoMap)
+  double min_range = 0.0;   // m; closer points are dropped (sensor body, noise)
+  // Occupancy (D4.4 §4.2): log-odds of the hit/miss probabilities and clamps, OctoMap defaults.
+  double prob_hit = 0.7, prob_miss = 0.4;
+  double clamp_min = 0.12, clamp_max = 0.97;
+  // Traversability (D4.4 §4.1): per-point scores s in [0, 1] become logits log(s / (1 - s))
+  // with s clamped to [1 - score_clamp, score_clamp] so that s = 0 or 1 stays finite.
+  double score_clamp = 0.99;
+
+  template <class V>
+  void visit(V& v) {
+    v("voxel_size", voxel_size); v("max_range", max_range); v("min_range", min_range);
+    v("prob_hit", prob_hit); v("prob_miss", prob_miss); v("clamp_min", clamp_min); v("clamp_max", clamp_max);
+    v("score_clamp", score_clamp);
+  }
+};
+
+// l(x) = log(p / (1 - p)) and its inverse, D4.4 eq. (18) and (20).
+inline double logodds(double p) { return std::log(p / (1.0 - p)); }
+inline double probability(double l) { return 1.0 / (1.0 + std::exp(-l)); }
+
+}  // namespace sylva::map

@@ -1,0 +1,240 @@
+// Scan integration into the VDB map (D4.4 §4): mark, merge, apply.
+#include "sylva/map/vdb_map.hpp"
+
+#include <atomic>
+#include <bit>
+#include <cmath>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include "grids.hpp"
+#include "ray_marks.hpp"
+#include "sylva/core/error.hpp"
+
+namespace sylva::map {
+
+struct VdbMap::Scratch {
+  struct Local {
+    detail::BlockMarks marks;
+    std::uint64_t scan = ~std::uint64_t(0);
+  };
+  tbb::enumerable_thread_specific<Local> locals;
+  std::uint64_t scan = 0;
+  std::vector<std::array<float, 3>> ends;
+  std::vector<std::uint8_t> is_hit;
+  std::vector<std::uint64_t> hits;      // (block << 9 | leaf offset) << 24 | point index, sorted
+  std::vector<std::uint16_t> hit_offset;  // per distinct hit voxel
+  std::vector<float> hit_logit;           // eq. (19) mean, NaN without scores
+  std::vector<OccLeaf*> new_occ;
+  std::vector<TravLeaf*> new_trav;
+};
+
+namespace {
+
+std::int16_t to_fixed(double l) { return std::int16_t(std::lround(l * kLogOddsScale)); }
+
+// floor(k / 8) * 8 for negative keys too.
+int floor8(int k) { return (k >> 3) * 8; }
+
+}  // namespace
+
+VdbMap::VdbMap(const MapConfig& config) : config_(config), grids_(std::make_unique<Grids>()),
+                                          scratch_(std::make_unique<Scratch>()) {
+  if (!(config.voxel_size > 0.0)) throw Error("map voxel_size must be positive", "voxel_size");
+  if (!(config.max_range > 0.0)) throw Error("map max_range must be positive", "max_range");
+  if (!(config.prob_hit > 0.5 && config.prob_hit < 1.0 && config.prob_miss > 0.0 && config.prob_miss < 0.5))
+    throw Error("map needs 0.5 < prob_hit < 1 and 0 < prob_miss < 0.5", "prob_hit/prob_miss");
+  if (!(config.clamp_min > 0.0 && config.clamp_min < 0.5 && config.clamp_max > 0.5 && config.clamp_max < 1.0) ||
+      std::abs(logodds(config.clamp_min)) * kLogOddsScale > 32000 ||
+      std::abs(logodds(config.clamp_max)) * kLogOddsScale > 32000)
+    throw Error("map clamps must lie in (0, 0.5) and (0.5, 1) with |log-odds| < 15.6", "clamp_min/clamp_max");
+  hit_ = to_fixed(logodds(config.prob_hit));
+  miss_ = to_fixed(logodds(config.prob_miss));
+  lo_ = to_fixed(logodds(config.clamp_min));
+  hi_ = to_fixed(logodds(config.clamp_max));
+  *grids_ = make_grids(config.voxel_size);
+}
+
+VdbMap::~VdbMap() = default;
+VdbMap::VdbMap(VdbMap&&) noexcept = default;
+VdbMap& VdbMap::operator=(VdbMap&&) noexcept = default;
+
+Eigen::Vector3i VdbMap::key(const Eigen::Vector3d& p) const {
+  const double inv = 1.0 / config_.voxel_size;
+  return {detail::voxel_key(p.x(), inv), detail::voxel_key(p.y(), inv), detail::voxel_key(p.z(), inv)};
+}
+
+Eigen::Vector3d VdbMap::center(const Eigen::Vector3i& k) const {
+  return (k.cast<double>() + Eigen::Vector3d::Constant(0.5)) * config_.voxel_size;
+}
+
+IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin,
+                                   const std::vector<float>& logits) {
+  const std::size_t n = points.size();
+  if (!logits.empty() && logits.size() != n) throw Error("one traversability logit per point expected", "integrate");
+  if (n >= (std::size_t(1) << 24)) throw Error("a scan holds at most 16.7M points", "integrate");
+  Scratch& s = *scratch_;
+  IntegrationStats stats;
+  const double res = config_.voxel_size, inv = 1.0 / res;
+  // Points and origin in float, the end of a long ray at max_range: OctoMap's computeUpdate.
+  const float o[3] = {float(origin.x()), float(origin.y()), float(origin.z())};
+  const int ko[3] = {detail::voxel_key(o[0], inv), detail::voxel_key(o[1], inv), detail::voxel_key(o[2], inv)};
+  s.ends.resize(n);
+  s.is_hit.assign(n, 0);
+  Eigen::Vector3i lo(ko[0], ko[1], ko[2]), hi = lo;
+  const float max_range_f = float(config_.max_range);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float p[3] = {float(points[i].x()), float(points[i].y()), float(points[i].z())};
+    float d[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]};
+    const double range = std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+    if (!std::isfinite(range) || range < config_.min_range) {
+      s.ends[i] = {o[0], o[1], o[2]};  // no ray, no hit
+      continue;
+    }
+    ++stats.points;
+    auto& e = s.ends[i];
+    if (range <= config_.max_range) {
+      e = {p[0], p[1], p[2]};
+      s.is_hit[i] = 1;
+    } else {
+      for (float& x : d) x /= float(range);
+      for (int a = 0; a < 3; ++a) e[a] = o[a] + d[a] * max_range_f;
+    }
+    for (int a = 0; a < 3; ++a) {
+      const int k = detail::voxel_key(e[a], inv);
+      lo[a] = std::min(lo[a], k);
+      hi[a] = std::max(hi[a], k);
+    }
+  }
+  // Blocks over the bounding box, one block of margin for rounding at the ends.
+  const Eigen::Vector3i base(floor8(lo.x()) - 8, floor8(lo.y()) - 8, floor8(lo.z()) - 8);
+  const Eigen::Vector3i blocks((floor8(hi.x()) - base.x()) / 8 + 2, (floor8(hi.y()) - base.y()) / 8 + 2,
+                               (floor8(hi.z()) - base.z()) / 8 + 2);
+  if (double(blocks.x()) * blocks.y() * blocks.z() > double(1u << 31))
+    throw Error("scan extent too large for the map's scratch blocks (lower max_range)", "integrate");
+
+  // 1. Free space: rays in parallel, each thread into its own blocks.
+  const std::uint64_t scan = ++s.scan;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const auto& r) {
+    Scratch::Local& local = s.locals.local();
+    if (local.scan != scan) {
+      local.marks.reset(base, blocks);
+      local.scan = scan;
+    }
+    detail::BlockMarks& m = local.marks;
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      detail::cast_ray(o, s.ends[i].data(), ko, res, inv, base, [&m](int x, int y, int z) { m.mark(x, y, z); });
+  });
+  // 2. Merge: OR the other threads' blocks into one (order-independent).
+  detail::BlockMarks* master = nullptr;
+  for (Scratch::Local& local : s.locals) {
+    if (local.scan != scan) continue;
+    if (!master) {
+      master = &local.marks;
+      continue;
+    }
+    auto& blocks_other = local.marks.blocks();
+    const auto& ids = local.marks.ids();
+    for (std::size_t j = 0; j < blocks_other.size(); ++j) {
+      detail::Block& dst = master->block(ids[j]);
+      for (int w = 0; w < 8; ++w) dst.free[w] |= blocks_other[j].free[w];
+    }
+  }
+  if (!master) {  // no points at all: nothing to carve, but hits may exist below
+    Scratch::Local& local = s.locals.local();
+    local.marks.reset(base, blocks);
+    local.scan = scan;
+    master = &local.marks;
+  }
+  // 3. Hits: sorted by voxel, then point index, so eq. (19) sums in a fixed order.
+  s.hits.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!s.is_hit[i]) continue;
+    const int x = detail::voxel_key(s.ends[i][0], inv) - base.x(), y = detail::voxel_key(s.ends[i][1], inv) - base.y(),
+              z = detail::voxel_key(s.ends[i][2], inv) - base.z();
+    const std::uint64_t b = master->block_index(x, y, z);
+    const std::uint64_t off = std::uint64_t(((x & 7) << 6) | ((y & 7) << 3) | (z & 7));
+    s.hits.push_back((((b << 9) | off) << 24) | i);
+  }
+  tbb::parallel_sort(s.hits.begin(), s.hits.end());
+  s.hit_offset.clear();
+  s.hit_logit.clear();
+  for (std::size_t a = 0; a < s.hits.size();) {
+    const std::uint64_t voxel = s.hits[a] >> 24;
+    double sum = 0.0;
+    std::size_t count = 0, b = a;
+    for (; b < s.hits.size() && (s.hits[b] >> 24) == voxel; ++b) {
+      const float l = logits.empty() ? NAN : logits[s.hits[b] & 0xFFFFFF];
+      if (std::isfinite(l)) sum += l, ++count;
+    }
+    const auto u = std::uint32_t(s.hit_offset.size());
+    detail::Block& blk = master->block(std::uint32_t(voxel >> 9));
+    if (blk.hit_end == 0) blk.hit_begin = u;
+    blk.hit_end = u + 1;
+    const auto off = std::uint16_t(voxel & 511);
+    blk.hit[off >> 6] |= std::uint64_t(1) << (off & 63);
+    s.hit_offset.push_back(off);
+    s.hit_logit.push_back(count ? float(sum / double(count)) : NAN);  // D4.4 eq. (19)
+    a = b;
+  }
+  stats.hit_voxels = s.hit_offset.size();
+
+  // 4. Apply: one update per marked voxel, hit beats miss; leaves found in parallel, new ones
+  // linked into the trees afterwards (tree structure is only read in the parallel part).
+  auto& blks = master->blocks();
+  const auto& ids = master->ids();
+  s.new_occ.assign(blks.size(), nullptr);
+  s.new_trav.assign(blks.size(), nullptr);
+  OccTree& occ = grids_->occupancy->tree();
+  TravTree& trav = grids_->traversability->tree();
+  const std::int16_t hit = hit_, miss = miss_, lo_clamp = lo_, hi_clamp = hi_;
+  const float l0 = 0.0f;  // log-odds of the traversability prior p0 = 0.5 (§4.1)
+  std::atomic<std::size_t> frees{0};
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blks.size(), 64), [&](const auto& r) {
+    std::size_t local_frees = 0;
+    for (std::size_t j = r.begin(); j != r.end(); ++j) {
+      detail::Block& blk = blks[j];
+      const Eigen::Vector3i c = base + master->block_origin(ids[j]);
+      const openvdb::Coord coord(c.x(), c.y(), c.z());
+      OccLeaf* leaf = occ.probeLeaf(coord);
+      if (!leaf) leaf = s.new_occ[j] = new OccLeaf(coord, 0, false);
+      std::int16_t* v = leaf->buffer().data();
+      auto& mask = leaf->getValueMask();
+      for (int w = 0; w < 8; ++w) {
+        const std::uint64_t free = blk.free[w] & ~blk.hit[w];
+        local_frees += std::size_t(std::popcount(free));
+        for (std::uint64_t bits = free; bits; bits &= bits - 1) {
+          std::int16_t& x = v[w * 64 + std::countr_zero(bits)];
+          x = std::int16_t(std::max(int(x) + miss, int(lo_clamp)));  // D4.4 §4.2 miss, clamped
+        }
+        for (std::uint64_t bits = blk.hit[w]; bits; bits &= bits - 1) {
+          std::int16_t& x = v[w * 64 + std::countr_zero(bits)];
+          x = std::int16_t(std::min(int(x) + hit, int(hi_clamp)));  // hit, clamped
+        }
+        mask.template getWord<std::uint64_t>(Index(w)) |= free | blk.hit[w];
+      }
+      TravLeaf* tleaf = nullptr;
+      for (std::uint32_t u = blk.hit_begin; u < blk.hit_end; ++u) {
+        const float l = s.hit_logit[u];
+        if (!std::isfinite(l)) continue;
+        if (!tleaf) tleaf = trav.probeLeaf(coord);
+        if (!tleaf) tleaf = s.new_trav[j] = new TravLeaf(coord, 0.0f, false);
+        const openvdb::Index off = s.hit_offset[u];
+        const float prev = tleaf->isValueOn(off) ? tleaf->getValue(off) : l0;
+        tleaf->setValueOn(off, prev + l - l0);  // D4.4 eq. (18)
+      }
+    }
+    frees += local_frees;
+  });
+  for (std::size_t j = 0; j < blks.size(); ++j) {
+    if (s.new_occ[j]) occ.addLeaf(s.new_occ[j]), ++stats.new_leaves;
+    if (s.new_trav[j]) trav.addLeaf(s.new_trav[j]);
+  }
+  stats.free_voxels = frees.load();
+  return stats;
+}
+
+}  // namespace sylva::map
