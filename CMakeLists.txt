@@ -48,6 +48,7 @@ add_subdirectory(src/io)
 add_subdirectory(src/sim)
 add_subdirectory(src/eval)
 add_subdirectory(src/odometry)
+add_subdirectory(src/ros)
 add_subdirectory(src/map)
 add_subdirectory(apps/sylva)
 

@@ -19,6 +19,7 @@
 #include "sylva/io/pcd.hpp"
 #include "sylva/io/ply.hpp"
 #include "sylva/io/trajectory.hpp"
+#include "sylva/ros/recording_info.hpp"
 #include "sylva/sim/lidar.hpp"
 #include "sylva/sim/sequence.hpp"
 
@@ -29,7 +30,15 @@ struct ConvertArgs {
   bool ascii = false;
 };
 
-int run_info(const std::string& input, const std::string& labels, bool as_json) {
+int run_info(const std::string& input, const std::string& labels, const std::string& meta, bool as_json) {
+  if (sylva::ros::is_recording(input)) {  // bags and pcaps: sylva_ros
+    if (!labels.empty()) throw sylva::Error("--labels applies to KITTI .bin scans only", labels);
+    const nlohmann::json info = sylva::ros::describe_recording(input, meta);
+    if (as_json) std::cout << info.dump(2) << "\n";
+    else std::cout << sylva::ros::format_recording_text(info);
+    return 0;
+  }
+  if (!meta.empty()) throw sylva::Error("--meta applies to Ouster pcap files only", meta);
   sylva::io::InfoOptions opt;
   opt.labels = labels;
   const nlohmann::json info = sylva::io::describe(input, opt);
@@ -131,12 +140,13 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "No progress output");
   app.add_flag("--progress", progress, "Force progress output even when not on a terminal");
 
-  std::string info_input, info_labels;
+  std::string info_input, info_labels, info_meta;
   bool info_json = false;
   CLI::App* info = app.add_subcommand("info", "What a file or sequence holds: points, fields, bounds, classes");
-  info->add_option("INPUT", info_input, "Point cloud (.ply .pcd .las KITTI .bin), label, calib, trajectory or sequence")
+  info->add_option("INPUT", info_input, "Point cloud (.ply .pcd .las KITTI .bin), label, calib, trajectory, sequence, ROS 2 bag or Ouster pcap")
       ->required();
   info->add_option("--labels", info_labels, "SemanticKITTI .label file for a KITTI .bin scan");
+  info->add_option("--meta", info_meta, "Ouster sensor metadata .json for a .pcap (default: found beside it)");
   info->add_flag("--json", info_json, "Print JSON");
 
   ConvertArgs conv;
@@ -198,7 +208,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (*info) return run_info(info_input, info_labels, info_json);
+    if (*info) return run_info(info_input, info_labels, info_meta, info_json);
     if (*convert) return run_convert(conv);
     if (*eval_traj) return run_eval_trajectory(ev);
     if (*odometry) {

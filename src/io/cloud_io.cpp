@@ -27,6 +27,9 @@ const char* to_string(FileKind k) {
     case FileKind::TumTrajectory: return "tum-trajectory";
     case FileKind::KittiSequence: return "kitti-sequence";
     case FileKind::SylvaSequence: return "sylva-sequence";
+    case FileKind::Mcap: return "mcap";
+    case FileKind::Rosbag2: return "rosbag2";
+    case FileKind::Pcap: return "pcap";
     case FileKind::Unknown: return "unknown";
   }
   return "unknown";
@@ -70,17 +73,26 @@ FileKind detect_kind(const std::string& path) {
   if (!fs::exists(path, ec)) throw Error("no such file or directory", path);
   if (fs::is_directory(path, ec)) {
     if (fs::is_regular_file(fs::path(path) / "sequence.yaml", ec)) return FileKind::SylvaSequence;
+    if (fs::is_regular_file(fs::path(path) / "metadata.yaml", ec)) return FileKind::Rosbag2;
     return fs::is_directory(fs::path(path) / "velodyne", ec) ? FileKind::KittiSequence : FileKind::Unknown;
   }
   const std::string head = head_of(path, 16);
   if (head.rfind("ply\n", 0) == 0 || head.rfind("ply\r\n", 0) == 0) return FileKind::Ply;
   if (head.rfind("LASF", 0) == 0) return FileKind::Las;
+  if (head.rfind("\x89MCAP", 0) == 0) return FileKind::Mcap;
+  if (head.rfind("SQLite format 3", 0) == 0) return FileKind::Rosbag2;
+  // pcap: a1b2c3d4 (us) or a1b23c4d (ns) in either byte order.
+  for (const char* m : {"\xd4\xc3\xb2\xa1", "\xa1\xb2\xc3\xd4", "\x4d\x3c\xb2\xa1", "\xa1\xb2\x3c\x4d"})
+    if (head.rfind(m, 0) == 0 && head.size() >= 4) return FileKind::Pcap;
   const std::string ext = lower_extension(path);
   if (ext == ".pcd" || head.rfind("# .PCD", 0) == 0 || head.rfind("VERSION", 0) == 0) return FileKind::Pcd;
   if (ext == ".bin") return FileKind::KittiBin;
   if (ext == ".label") return FileKind::SemanticKittiLabel;
   if (ext == ".ply") return FileKind::Ply;  // without magic: read_ply reports the bad magic
   if (ext == ".las") return FileKind::Las;
+  if (ext == ".mcap") return FileKind::Mcap;  // without magic: the MCAP reader reports it
+  if (ext == ".db3") return FileKind::Rosbag2;
+  if (ext == ".pcap") return FileKind::Pcap;
   if (ext == ".txt" || ext == ".tum" || ext == ".kitti" || ext.empty()) return detect_text(path);
   return FileKind::Unknown;
 }

@@ -206,6 +206,10 @@ json describe(const std::string& path, const InfoOptions& opt) {
       break;
     }
     case FileKind::SylvaSequence: j = describe_sylva_sequence(path); break;
+    case FileKind::Mcap:
+    case FileKind::Rosbag2:
+    case FileKind::Pcap:  // recordings are described by sylva_ros (ros/recording_info.hpp)
+      throw Error(std::string("io::describe does not read ") + to_string(kind) + "; use ros::describe_recording", path);
     case FileKind::Unknown:
       throw Error(fs::is_directory(path) ? "directory is not a sequence sylva reads (no velodyne/)"
                                          : "unknown file format",

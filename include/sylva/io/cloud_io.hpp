@@ -18,6 +18,9 @@ enum class FileKind {
   TumTrajectory,     // 8 numbers a line
   KittiSequence,     // directory with velodyne/
   SylvaSequence,     // directory with sequence.yaml (docs/formats.md)
+  Mcap,              // .mcap (ROS 2 bag or any MCAP), read by sylva_ros
+  Rosbag2,           // directory with metadata.yaml, or a lone .db3
+  Pcap,              // packet capture (Ouster lidar + IMU packets)
   Unknown
 };
 

@@ -1,0 +1,17 @@
+find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)
+add_library(sylva_ros
+  bag.cpp
+  ouster.cpp
+  pcap.cpp
+  recording_info.cpp
+  cdr.cpp
+  mcap_reader.cpp
+  mcap_writer.cpp
+  messages.cpp
+  pointcloud2.cpp
+  rosbag2_sqlite.cpp
+  schemas.cpp
+)
+target_link_libraries(sylva_ros PUBLIC sylva_io sylva_core nlohmann_json::nlohmann_json
+                      PRIVATE SQLite::SQLite3 ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4 yaml-cpp)
