@@ -52,4 +52,5 @@ file(GLOB SYLVA_ROS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ros/test
 foreach(t ${SYLVA_ROS_TESTS})
   get_filename_component(name ${t} NAME_WE)
   sylva_add_test(${name} ${t} sylva_ros sylva_io)
+  add_dependencies(${name} sylva)  # some run the CLI
 endforeach()

@@ -20,6 +20,7 @@
 #include "sylva/io/ply.hpp"
 #include "sylva/io/trajectory.hpp"
 #include "sylva/ros/recording_info.hpp"
+#include "sylva/ros/sequence_bag.hpp"
 #include "sylva/sim/lidar.hpp"
 #include "sylva/sim/sequence.hpp"
 
@@ -51,6 +52,16 @@ int run_convert(const ConvertArgs& a) {
   using namespace sylva::io;
   const FileKind kind = detect_kind(a.input);
   std::string ext = std::filesystem::path(a.output).extension().string();
+  if (ext == ".mcap") {
+    if (kind != FileKind::SylvaSequence) throw sylva::Error("only a sylva sequence converts to an .mcap bag", a.input);
+    if (!a.format.empty() && a.format != "t" && a.format != "time")
+      throw sylva::Error("--format for a bag is t (uint32 ns, Ouster) or time (float s, Velodyne)", a.format);
+    const auto s = sylva::ros::write_sequence_bag(
+        a.input, a.output, a.format == "time" ? sylva::ros::TimeField::FloatSeconds : sylva::ros::TimeField::OusterNs);
+    std::printf("sylva convert: %zu scans (%zu points), %zu IMU samples -> %s\n", s.scans, s.points, s.imu_samples,
+                a.output.c_str());
+    return 0;
+  }
   if (kind == FileKind::TumTrajectory || kind == FileKind::KittiPoses) {
     const Trajectory t = kind == FileKind::TumTrajectory ? read_tum(a.input) : read_kitti_poses(a.input);
     const std::string to = !a.format.empty() ? a.format : ext == ".tum" ? "tum" : ext == ".kitti" ? "kitti" : "";
@@ -152,9 +163,10 @@ int main(int argc, char** argv) {
   ConvertArgs conv;
   CLI::App* convert = app.add_subcommand("convert", "Convert between the formats io reads and writes");
   convert->add_option("IN", conv.input, "Input point cloud or trajectory")->required();
-  convert->add_option("OUT", conv.output, "Output (.ply .pcd .bin; trajectories .tum .kitti)")->required();
+  convert->add_option("OUT", conv.output, "Output (.ply .pcd .bin; trajectories .tum .kitti; sequence -> .mcap bag)")->required();
   convert->add_flag("--ascii", conv.ascii, "Write ascii PLY/PCD instead of binary");
-  convert->add_option("--format", conv.format, "Trajectory output format")->check(CLI::IsMember({"tum", "kitti"}));
+  convert->add_option("--format", conv.format, "Trajectory output format (tum, kitti); for a .mcap bag the point time field (t, time)")
+      ->check(CLI::IsMember({"tum", "kitti", "t", "time"}));
 
   sylva::sim::SimulateOptions sim;
   CLI::App* simulate = app.add_subcommand("simulate", "Simulate a forest sequence with ground truth (docs/formats.md)");
@@ -170,10 +182,13 @@ int main(int argc, char** argv) {
 
   sylva::app::OdometryArgs od;
   CLI::App* odometry = app.add_subcommand("odometry", "LiDAR-inertial odometry (D4.4 §2): trajectory.tum + report.json");
-  odometry->add_option("INPUT", od.input, "sylva sequence or KITTI sequence directory")->required();
+  odometry->add_option("INPUT", od.input, "sylva sequence, KITTI sequence directory or ROS 2 bag (.mcap, rosbag2 dir)")->required();
   odometry->add_option("--out", od.out, "Output directory")->required();
   odometry->add_flag("--no-imu", od.no_imu, "Plain LiDAR odometry: constant-velocity prediction, no gravity term");
   odometry->add_option("--config", od.config, "YAML file overriding the odometry defaults");
+  odometry->add_option("--lidar-topic", od.lidar_topic, "Bag: PointCloud2 topic (default: the only one)");
+  odometry->add_option("--imu-topic", od.imu_topic, "Bag: Imu topic (default: the only one)");
+  odometry->add_option("--mcap", od.mcap, "Also write Odometry, Path and /tf as a ROS 2 MCAP bag");
 
   EvalArgs ev;
   CLI::App* eval = app.add_subcommand("eval", "Metrics against ground truth");

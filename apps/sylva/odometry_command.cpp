@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -20,6 +21,8 @@
 #include "sylva/io/sequence.hpp"
 #include "sylva/io/trajectory.hpp"
 #include "sylva/odometry/odometry.hpp"
+#include "sylva/ros/result_bag.hpp"
+#include "sylva/ros/sequence_bag.hpp"
 
 namespace sylva::app {
 namespace fs = std::filesystem;
@@ -38,7 +41,8 @@ struct Input {
   std::string gt;                  // TUM ground truth at scan ends, if any
 };
 
-Input open_input(const std::string& path) {
+Input open_input(const OdometryArgs& args) {
+  const std::string& path = args.input;
   Input in;
   const io::FileKind kind = io::detect_kind(path);
   if (kind == io::FileKind::SylvaSequence) {
@@ -67,8 +71,18 @@ Input open_input(const std::string& path) {
       c.stamp = k < stamps.size() ? stamps[k] : double(k) * period;
       return c;
     };
+  } else if (kind == io::FileKind::Mcap || kind == io::FileKind::Rosbag2) {
+    // A ROS 2 bag: PointCloud2 scans, Imu samples and /tf_static extrinsics (sylva_ros).
+    auto frames = std::make_shared<const ros::BagFrames>(ros::read_bag_frames(path, args.lidar_topic, args.imu_topic));
+    for (const auto& note : frames->notes) std::fprintf(stderr, "sylva: note: %s\n", note.c_str());
+    in.frames = frames->scan_messages.size();
+    in.load_scan = [frames](std::size_t k) { return ros::decode_scan(*frames, k); };
+    if (in.frames > 1) in.period = (frames->scan_stamps.back() - frames->scan_stamps.front()) / double(in.frames - 1);
+    in.imu = frames->imu;
+    in.T_base_lidar = frames->T_base_lidar;
+    in.T_base_imu = frames->T_base_imu;
   } else {
-    throw Error(std::string("odometry reads a sylva sequence or a KITTI sequence directory, not a ") +
+    throw Error(std::string("odometry reads a sylva sequence, a KITTI sequence directory or a ROS 2 bag, not a ") +
                     io::to_string(kind),
                 path);
   }
@@ -99,7 +113,12 @@ int run_odometry(const OdometryArgs& args) {
   odometry::OdometryConfig config;
   if (!args.config.empty()) config = load_config<odometry::OdometryConfig>(args.config);
   if (args.no_imu) config.use_imu = false;
-  const Input in = open_input(args.input);
+  if (!args.lidar_topic.empty() || !args.imu_topic.empty()) {
+    const io::FileKind k = io::detect_kind(args.input);
+    if (k != io::FileKind::Mcap && k != io::FileKind::Rosbag2)
+      throw Error("--lidar-topic and --imu-topic apply to ROS 2 bags only", args.input);
+  }
+  const Input in = open_input(args);
   if (in.imu.empty()) config.use_imu = false;
   std::error_code ec;
   fs::create_directories(args.out, ec);
@@ -134,6 +153,11 @@ int run_odometry(const OdometryArgs& args) {
   est.poses = lio.poses();
   io::write_tum((fs::path(args.out) / "trajectory.tum").string(), est);
   io::write_kitti_poses((fs::path(args.out) / "trajectory.kitti").string(), est);
+  if (!args.mcap.empty()) {  // nav_msgs/Odometry, /tf and nav_msgs/Path for Foxglove / RViz
+    ros::ResultBag bag(args.mcap);
+    for (std::size_t k = 0; k < est.size(); ++k) bag.add_pose(est.stamps[k], est.poses[k]);
+    bag.close();
+  }
 
   json report;
   report["sylva_version"] = SYLVA_VERSION;

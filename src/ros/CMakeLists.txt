@@ -5,6 +5,7 @@ add_library(sylva_ros
   ouster.cpp
   pcap.cpp
   recording_info.cpp
+  result_bag.cpp
   cdr.cpp
   mcap_reader.cpp
   mcap_writer.cpp
@@ -12,6 +13,7 @@ add_library(sylva_ros
   pointcloud2.cpp
   rosbag2_sqlite.cpp
   schemas.cpp
+  sequence_bag.cpp
 )
 target_link_libraries(sylva_ros PUBLIC sylva_io sylva_core nlohmann_json::nlohmann_json
                       PRIVATE SQLite::SQLite3 ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4 yaml-cpp)
