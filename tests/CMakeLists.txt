@@ -54,3 +54,10 @@ foreach(t ${SYLVA_ROS_TESTS})
   sylva_add_test(${name} ${t} sylva_ros sylva_io)
   add_dependencies(${name} sylva)  # some run the CLI
 endforeach()
+# The independent check's npm packages, installed once into the build tree (tests/ros/js).
+set(SYLVA_ROS_JS_DIR ${CMAKE_BINARY_DIR}/ros-js)
+add_test(NAME ros_js_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/js/setup.sh
+                                   ${CMAKE_CURRENT_SOURCE_DIR}/ros/js ${SYLVA_ROS_JS_DIR})
+set_tests_properties(ros_js_setup PROPERTIES FIXTURES_SETUP ros_js TIMEOUT 300)
+target_compile_definitions(test_js_interop PRIVATE SYLVA_ROS_JS_DIR="${SYLVA_ROS_JS_DIR}")
+set_tests_properties(test_js_interop PROPERTIES FIXTURES_REQUIRED ros_js)
