@@ -7,3 +7,8 @@ add_executable(sylva_compare_real compare_real.cpp)
 target_link_libraries(sylva_compare_real PRIVATE sylva_io)
 target_compile_definitions(sylva_compare_real PRIVATE SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}"
                                                       SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# ROS 2 bag reading/writing throughput (issue 10, docs/RESULTS.md "ROS 2 recordings").
+add_executable(sylva_bench_ros bench_ros.cpp)
+target_link_libraries(sylva_bench_ros PRIVATE sylva_ros benchmark::benchmark)
+target_compile_definitions(sylva_bench_ros PRIVATE SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}")

@@ -2,6 +2,11 @@
 #include <cstring>
 #include <new>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <lz4frame.h>
 #include <zlib.h>
 #include <zstd.h>
@@ -41,33 +46,37 @@ struct Cursor {
   std::string_view rest() { return take(end - pos, "data"); }
 };
 
-std::string decompress(std::string_view compression, std::string_view in, std::uint64_t size,
-                       const std::string& where) {
+// Into `buf` (grown as needed, never zero-filled); uncompressed chunks are not copied.
+std::string_view decompress(std::string_view compression, std::string_view in, std::uint64_t size,
+                            const std::string& where, std::unique_ptr<char[]>& buf, std::size_t& cap) {
   if (compression.empty()) {
     if (in.size() != size) throw Error("uncompressed chunk size does not match its record", where);
-    return std::string(in);
+    return in;
   }
   if (size > (std::uint64_t(1) << 34)) throw Error("chunk claims an implausible size of " + std::to_string(size), where);
-  std::string out;
-  try {
-    out.resize(std::size_t(size));
-  } catch (const std::bad_alloc&) {
-    throw Error("out of memory for a chunk of " + std::to_string(size) + " bytes", where);
+  if (size > cap) {
+    try {
+      buf.reset(new char[std::size_t(size)]);
+    } catch (const std::bad_alloc&) {
+      throw Error("out of memory for a chunk of " + std::to_string(size) + " bytes", where);
+    }
+    cap = std::size_t(size);
   }
+  char* out = buf.get();
   if (compression == "zstd") {
-    const std::size_t n = ZSTD_decompress(out.data(), out.size(), in.data(), in.size());
+    const std::size_t n = ZSTD_decompress(out, std::size_t(size), in.data(), in.size());
     if (ZSTD_isError(n)) throw Error(std::string("zstd: ") + ZSTD_getErrorName(n), where);
     if (n != size) throw Error("zstd chunk decompressed to " + std::to_string(n) + " bytes, expected " + std::to_string(size), where);
-    return out;
+    return {out, std::size_t(size)};
   }
   if (compression == "lz4") {  // LZ4 frame format
     LZ4F_dctx* ctx = nullptr;
     if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) throw Error("lz4: no context", where);
     std::size_t src_done = 0, dst_done = 0;
     std::size_t ret = 1;
-    while (src_done < in.size() && dst_done < out.size() && ret != 0) {
-      std::size_t src_n = in.size() - src_done, dst_n = out.size() - dst_done;
-      ret = LZ4F_decompress(ctx, out.data() + dst_done, &dst_n, in.data() + src_done, &src_n, nullptr);
+    while (src_done < in.size() && dst_done < size && ret != 0) {
+      std::size_t src_n = in.size() - src_done, dst_n = std::size_t(size) - dst_done;
+      ret = LZ4F_decompress(ctx, out + dst_done, &dst_n, in.data() + src_done, &src_n, nullptr);
       if (LZ4F_isError(ret)) {
         LZ4F_freeDecompressionContext(ctx);
         throw Error(std::string("lz4: ") + LZ4F_getErrorName(ret), where);
@@ -78,16 +87,43 @@ std::string decompress(std::string_view compression, std::string_view in, std::u
     }
     LZ4F_freeDecompressionContext(ctx);
     if (dst_done != size) throw Error("lz4 chunk decompressed to " + std::to_string(dst_done) + " bytes, expected " + std::to_string(size), where);
-    return out;
+    return {out, std::size_t(size)};
   }
   throw Error("unsupported chunk compression '" + std::string(compression) + "'", where);
 }
 
+// The file mapped read-only (no copy, no zero-fill); nullptr when mapping fails.
+std::shared_ptr<const void> map_file(const std::string& path, std::size_t& size) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw Error("cannot open file", path);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || st.st_size <= 0) {
+    ::close(fd);
+    return nullptr;
+  }
+  size = std::size_t(st.st_size);
+  void* p = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+  ::close(fd);
+  if (p == MAP_FAILED) return nullptr;
+  return std::shared_ptr<const void>(p, [size](const void* q) { ::munmap(const_cast<void*>(q), size); });
+}
+
 }  // namespace
 
-McapReader::McapReader(const std::string& path) : data_(read_file(path)), source_(path) { open(); }
+McapReader::McapReader(const std::string& path) : source_(path) {
+  std::size_t size = 0;
+  mapping_ = map_file(path, size);
+  if (mapping_) {
+    data_ = std::string_view(static_cast<const char*>(mapping_.get()), size);
+  } else {
+    owned_ = read_file(path);
+    data_ = owned_;
+  }
+  open();
+}
 
-McapReader::McapReader(std::string bytes, std::string source) : data_(std::move(bytes)), source_(std::move(source)) {
+McapReader::McapReader(std::string bytes, std::string source) : owned_(std::move(bytes)), source_(std::move(source)) {
+  data_ = owned_;
   open();
 }
 
@@ -200,7 +236,7 @@ bool McapReader::read_summary() {
 
 void McapReader::scan(bool collect_only) {
   const std::size_t start = mcap::kMagicSize;
-  parse_records(std::string_view(data_).substr(start), start, false, nullptr, nullptr, collect_only);
+  parse_records(data_.substr(start), start, false, nullptr, nullptr, collect_only);
 }
 
 void McapReader::parse_records(std::string_view records, std::uint64_t base, bool in_chunk,
@@ -264,7 +300,7 @@ void McapReader::parse_records(std::string_view records, std::uint64_t base, boo
         const std::string compression = c.str("compression");
         const std::string_view payload = c.bytes64("records");
         const std::string where = source_ + ": chunk at offset " + std::to_string(base + at);
-        const std::string inner = decompress(compression, payload, size, where);
+        const std::string_view inner = decompress(compression, payload, size, where, chunk_buf_, chunk_cap_);
         if (crc != 0 && crc != ::crc32(0, reinterpret_cast<const Bytef*>(inner.data()), uInt(inner.size())))
           throw Error("chunk CRC mismatch (corrupt data)", where);
         if (count) {
@@ -287,14 +323,14 @@ void McapReader::parse_records(std::string_view records, std::uint64_t base, boo
 
 void McapReader::read_messages(const std::set<std::uint16_t>& channels, const Callback& f) const {
   if (!indexed_ || chunk_refs_.empty()) {
-    parse_records(std::string_view(data_).substr(mcap::kMagicSize), mcap::kMagicSize, false, &channels, &f, false);
+    parse_records(data_.substr(mcap::kMagicSize), mcap::kMagicSize, false, &channels, &f, false);
     return;
   }
   for (const ChunkRef& ref : chunk_refs_) {
     if (!channels.empty() && !ref.channels.empty() &&
         std::none_of(ref.channels.begin(), ref.channels.end(), [&](std::uint16_t c) { return channels.count(c); }))
       continue;  // the chunk holds none of the wanted channels
-    parse_records(std::string_view(data_).substr(std::size_t(ref.offset), std::size_t(ref.length)), ref.offset, false,
+    parse_records(data_.substr(std::size_t(ref.offset), std::size_t(ref.length)), ref.offset, false,
                   &channels, &f, false);
   }
 }

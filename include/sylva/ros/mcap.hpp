@@ -37,7 +37,7 @@ struct McapMessage {
 
 class McapReader {
  public:
-  // Reads the whole file, then the summary if it is sound, else scans the file.
+  // Maps the whole file, then reads the summary if it is sound, else scans the file.
   explicit McapReader(const std::string& path);
   // From bytes in memory (tests); `source` names it in errors.
   McapReader(std::string bytes, std::string source);
@@ -55,6 +55,8 @@ class McapReader {
   std::size_t chunks() const { return chunk_count_; }
   const std::set<std::string>& compressions() const { return compressions_; }
   std::size_t size_bytes() const { return data_.size(); }
+  McapReader(const McapReader&) = delete;
+  McapReader& operator=(const McapReader&) = delete;
 
   // Calls f for every message of the given channels (all when empty), in file order.
   using Callback = std::function<void(const McapChannel&, const McapMessage&)>;
@@ -71,7 +73,13 @@ class McapReader {
   void parse_records(std::string_view records, std::uint64_t base, bool in_chunk, const std::set<std::uint16_t>* want,
                      const Callback* f, bool count) const;
 
-  std::string data_, source_;
+  std::string owned_;                    // bytes given in memory
+  std::shared_ptr<const void> mapping_;  // or the file, mapped read-only
+  std::string_view data_;
+  std::string source_;
+  // Decompressed chunk, reused: one allocation per reader, not per chunk.
+  mutable std::unique_ptr<char[]> chunk_buf_;
+  mutable std::size_t chunk_cap_ = 0;
   std::string profile_, library_, index_used_;
   mutable std::map<std::uint16_t, McapSchema> schemas_;
   mutable std::map<std::uint16_t, McapChannel> channels_;
