@@ -12,6 +12,7 @@
 
 #include "sylva/core/allocator.hpp"
 #include "sylva/core/error.hpp"
+#include "map_command.hpp"
 #include "odometry_command.hpp"
 #include "sylva/eval/trajectory_metrics.hpp"
 #include "sylva/io/cloud_io.hpp"
@@ -190,6 +191,15 @@ int main(int argc, char** argv) {
   odometry->add_option("--imu-topic", od.imu_topic, "Bag: Imu topic (default: the only one)");
   odometry->add_option("--mcap", od.mcap, "Also write Odometry, Path and /tf as a ROS 2 MCAP bag");
 
+  sylva::app::MapArgs mp;
+  CLI::App* map = app.add_subcommand("map", "VDB occupancy + traversability map (D4.4 §4): map.vdb, map.ply + report.json");
+  map->add_option("INPUT", mp.input, "sylva sequence")->required();
+  map->add_option("--out", mp.out, "Output directory")->required();
+  map->add_option("--poses", mp.poses, "odometry (sylva's LIO), gt (the simulator's) or a TUM file of base poses")
+      ->capture_default_str();
+  map->add_option("--config", mp.config, "YAML file overriding the map defaults (voxel_size, max_range, ...)");
+  map->add_option("--frames", mp.frames, "Map only the first N scans")->check(CLI::NonNegativeNumber);
+
   EvalArgs ev;
   CLI::App* eval = app.add_subcommand("eval", "Metrics against ground truth");
   eval->require_subcommand(1);
@@ -219,13 +229,17 @@ int main(int argc, char** argv) {
   }
 
   if (app.get_subcommands().empty()) {
-    std::cerr << "sylva: error: a command is required: info, convert, simulate, odometry or eval (run 'sylva --help')\n";
+    std::cerr << "sylva: error: a command is required: info, convert, simulate, odometry, map or eval (run 'sylva --help')\n";
     return 2;
   }
   try {
     if (*info) return run_info(info_input, info_labels, info_meta, info_json);
     if (*convert) return run_convert(conv);
     if (*eval_traj) return run_eval_trajectory(ev);
+    if (*map) {
+      mp.progress = !quiet && (progress || isatty(2));
+      return sylva::app::run_map(mp);
+    }
     if (*odometry) {
       od.progress = !quiet && (progress || isatty(2));
       return sylva::app::run_odometry(od);

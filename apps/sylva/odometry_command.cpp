@@ -1,7 +1,5 @@
 #include "odometry_command.hpp"
 
-#include <sys/resource.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -23,6 +21,7 @@
 #include "sylva/odometry/odometry.hpp"
 #include "sylva/ros/result_bag.hpp"
 #include "sylva/ros/sequence_bag.hpp"
+#include "report_util.hpp"
 
 namespace sylva::app {
 namespace fs = std::filesystem;
@@ -88,21 +87,6 @@ Input open_input(const OdometryArgs& args) {
   }
   if (in.frames == 0) throw Error("the sequence holds no scans", path);
   return in;
-}
-
-json stats_ms(std::vector<double> v) {
-  if (v.empty()) return json::object();
-  std::sort(v.begin(), v.end());
-  double sum = 0;
-  for (double x : v) sum += x;
-  auto pct = [&](double p) { return v[std::min(v.size() - 1, std::size_t(p * (v.size() - 1) + 0.5))]; };
-  return {{"mean", sum / v.size()}, {"p50", pct(0.5)}, {"p95", pct(0.95)}, {"max", v.back()}};
-}
-
-double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
 }
 
 }  // namespace

@@ -34,8 +34,6 @@ class BlockMarks {
     nz_ = std::uint32_t(blocks.z());
     const std::size_t n = std::size_t(blocks.x()) * ny_ * nz_;
     if (dir_.size() != n) dir_.assign(n, 0);
-    last_ = ~0u;
-    current_ = nullptr;
   }
 
   std::uint32_t block_index(int rx, int ry, int rz) const {
@@ -47,23 +45,19 @@ class BlockMarks {
       pool_.emplace_back();
       ids_.push_back(b);
       slot = std::uint32_t(pool_.size());
-      last_ = ~0u;  // pool_ may have moved
     }
     return pool_[slot - 1];
   }
-  Block* find(std::uint32_t b) { return dir_[b] ? &pool_[dir_[b] - 1] : nullptr; }
-
-  // Marks voxel (rx, ry, rz) (relative key) free.
-  void mark(int rx, int ry, int rz) {
-    const std::uint32_t b = block_index(rx, ry, rz);
-    if (b != last_) {
-      current_ = &block(b);
-      last_ = b;
-    }
-    current_->free[rx & 7] |= std::uint64_t(1) << (((ry & 7) << 3) | (rz & 7));
+  // Pool indices in directory (x-major spatial) order: leaf after neighbouring leaf.
+  void spatial_order(std::vector<std::uint32_t>& out) const {
+    out.clear();
+    for (std::uint32_t slot : dir_)
+      if (slot) out.push_back(slot - 1);
   }
 
   const Eigen::Vector3i& base() const { return base_; }
+  std::uint32_t stride_x() const { return ny_ * nz_; }
+  std::uint32_t stride_y() const { return nz_; }
   std::vector<Block>& blocks() { return pool_; }
   const std::vector<std::uint32_t>& ids() const { return ids_; }
   // Relative key of the first voxel of block b.
@@ -77,52 +71,97 @@ class BlockMarks {
   std::vector<std::uint32_t> ids_;  // directory index of each pool block
   Eigen::Vector3i base_ = Eigen::Vector3i::Zero();
   std::uint32_t ny_ = 0, nz_ = 0;
-  std::uint32_t last_ = ~0u;
-  Block* current_ = nullptr;
 };
 
 // Voxel key of a coordinate as OctoMap computes it: floor(c * (1 / resolution)) in double.
 inline int voxel_key(double c, double inv_resolution) { return int(std::floor(inv_resolution * c)); }
 
-// The free voxels of the ray origin -> end: the origin's voxel and every voxel the segment
-// enters before the end's voxel (excluded), none if both are in one voxel. The arithmetic is
-// OctoMap's computeRayKeys (Amanatides & Woo with float direction and double step times) so
-// that both maps carve the same voxels; keys are relative to `base`. D4.4 §4.2.
-template <class Mark>
-inline void cast_ray(const float o[3], const float e[3], const int ko[3], double resolution, double inv_resolution,
-                     const Eigen::Vector3i& base, Mark&& mark) {
+// Marks the free voxels of the ray o -> e into `m`: the origin's voxel and every voxel the
+// segment enters before the end's voxel (excluded); none if both are in one voxel. The
+// arithmetic is OctoMap's computeRayKeys (Amanatides & Woo with a float direction, double step
+// times, the same tie-breaking and the same stop when rounding steps past the end's voxel), so
+// that both maps carve the same voxels (D4.4 §4.2). The axes are unrolled so that the state
+// stays in registers, and the block changes only when a step leaves the 8^3 block.
+inline void cast_ray(BlockMarks& m, const float o[3], const float e[3], const int ko[3], double resolution,
+                     double inv_resolution) {
   const int ke[3] = {voxel_key(e[0], inv_resolution), voxel_key(e[1], inv_resolution),
                      voxel_key(e[2], inv_resolution)};
   if (ke[0] == ko[0] && ke[1] == ko[1] && ke[2] == ko[2]) return;
-  int key[3] = {ko[0] - base.x(), ko[1] - base.y(), ko[2] - base.z()};
-  const int end[3] = {ke[0] - base.x(), ke[1] - base.y(), ke[2] - base.z()};
-  mark(key[0], key[1], key[2]);
-
   float d[3] = {e[0] - o[0], e[1] - o[1], e[2] - o[2]};
-  const float length = float(std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])));
-  for (float& x : d) x /= length;
+  const double length = double(float(std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]))));
+  for (float& x : d) x /= float(length);
   int step[3];
-  double t_max[3], t_delta[3];
+  double t[3], dt[3];
   for (int i = 0; i < 3; ++i) {
     step[i] = d[i] > 0.0f ? 1 : d[i] < 0.0f ? -1 : 0;
     if (step[i] != 0) {
       double border = (double(ko[i]) + 0.5) * resolution;
       border += float(step[i] * resolution * 0.5);
-      t_max[i] = (border - double(o[i])) / double(d[i]);
-      t_delta[i] = resolution / std::fabs(double(d[i]));
+      t[i] = (border - double(o[i])) / double(d[i]);
+      dt[i] = resolution / std::fabs(double(d[i]));
     } else {
-      t_max[i] = t_delta[i] = std::numeric_limits<double>::max();
+      t[i] = dt[i] = std::numeric_limits<double>::max();
     }
   }
+  double tx = t[0], ty = t[1], tz = t[2];
+  const double dtx = dt[0], dty = dt[1], dtz = dt[2];
+  const Eigen::Vector3i& base = m.base();
+  int x = ko[0] - base.x(), y = ko[1] - base.y(), z = ko[2] - base.z();
+  const int ex = ke[0] - base.x(), ey = ke[1] - base.y(), ez = ke[2] - base.z();
+  int remaining = std::abs(ex - x) + std::abs(ey - y) + std::abs(ez - z);  // steps to the end's voxel
+  std::uint32_t bi = m.block_index(x, y, z);
+  const std::int64_t bsx = step[0] * std::int64_t(m.stride_x()), bsy = step[1] * std::int64_t(m.stride_y()),
+                     bsz = step[2];
+  Block* blk = &m.block(bi);
+  int lx = x & 7, ly = y & 7, lz = z & 7;
+  // Bits of the current 64-voxel word (fixed x within the block) gather in a register and go to
+  // memory when the ray leaves the word, not once per step.
+  std::uint64_t* word = &blk->free[lx];
+  std::uint64_t bits = 0;
+  int bit = (ly << 3) | lz;
+  const int sx = step[0], sy = step[1], sz = step[2];
+  bool origin = true;
   for (;;) {
-    const int dim = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    key[dim] += step[dim];
-    t_max[dim] += t_delta[dim];
-    if (key[0] == end[0] && key[1] == end[1] && key[2] == end[2]) return;
-    // Rounding can step past the end's voxel: stop once the ray leaves the segment.
-    if (std::min(std::min(t_max[0], t_max[1]), t_max[2]) > double(length)) return;
-    mark(key[0], key[1], key[2]);
+    // The axis through which the ray leaves the current voxel (OctoMap's tie-breaking); a voxel
+    // the ray leaves beyond the segment's length is past the end: stop (rounding only).
+    int axis;
+    double t_exit;
+    if (tx < ty) {
+      if (tx < tz) axis = 0, t_exit = tx;
+      else axis = 2, t_exit = tz;
+    } else {
+      if (ty < tz) axis = 1, t_exit = ty;
+      else axis = 2, t_exit = tz;
+    }
+    if (!origin && t_exit > length) break;
+    origin = false;
+    bits |= std::uint64_t(1) << bit;
+    bool leaves_block;
+    if (axis == 0) {
+      tx += dtx, x += sx, lx += sx;
+      leaves_block = unsigned(lx) > 7u;
+      if (leaves_block) lx &= 7, bi = std::uint32_t(std::int64_t(bi) + bsx);
+      *word |= bits;
+      bits = 0;
+      if (!leaves_block) word = &blk->free[lx];
+    } else if (axis == 1) {
+      ty += dty, y += sy, ly += sy, bit += 8 * sy;
+      leaves_block = unsigned(ly) > 7u;
+      if (leaves_block) ly &= 7, bi = std::uint32_t(std::int64_t(bi) + bsy), bit = (ly << 3) | lz;
+    } else {
+      tz += dtz, z += sz, lz += sz, bit += sz;
+      leaves_block = unsigned(lz) > 7u;
+      if (leaves_block) lz &= 7, bi = std::uint32_t(std::int64_t(bi) + bsz), bit = (ly << 3) | lz;
+    }
+    if (--remaining == 0 && x == ex && y == ey && z == ez) break;  // the end's voxel is not free
+    if (leaves_block) {
+      *word |= bits;
+      bits = 0;
+      blk = &m.block(bi);
+      word = &blk->free[lx];
+    }
   }
+  *word |= bits;
 }
 
 }  // namespace sylva::map::detail

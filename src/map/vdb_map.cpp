@@ -3,11 +3,17 @@
 
 #include <atomic>
 #include <bit>
+#include <chrono>
 #include <cmath>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 #include <tbb/parallel_sort.h>
 
 #include "grids.hpp"
@@ -28,13 +34,60 @@ struct VdbMap::Scratch {
   std::vector<std::uint64_t> hits;      // (block << 9 | leaf offset) << 24 | point index, sorted
   std::vector<std::uint16_t> hit_offset;  // per distinct hit voxel
   std::vector<float> hit_logit;           // eq. (19) mean, NaN without scores
+  std::vector<std::uint32_t> order;     // blocks in spatial order
   std::vector<OccLeaf*> new_occ;
   std::vector<TravLeaf*> new_trav;
 };
 
 namespace {
 
+double ms_since(std::chrono::steady_clock::time_point& t) {
+  const auto now = std::chrono::steady_clock::now();
+  const double ms = std::chrono::duration<double, std::milli>(now - t).count();
+  t = now;
+  return ms;
+}
+
 std::int16_t to_fixed(double l) { return std::int16_t(std::lround(l * kLogOddsScale)); }
+
+// The occupancy updates of one 64-voxel word of a leaf (D4.4 §4.2): v += miss where `free`,
+// v += hit where `hit` (disjoint), clamped. Clamping every lane is exact: untouched values
+// already lie within [lo, hi], and a miss cannot exceed hi nor a hit fall below lo.
+struct LaneMasks {
+  std::int16_t lanes[256][8];
+  constexpr LaneMasks() : lanes() {
+    for (int b = 0; b < 256; ++b)
+      for (int j = 0; j < 8; ++j) lanes[b][j] = std::int16_t((b >> j) & 1 ? -1 : 0);
+  }
+};
+constexpr LaneMasks kLaneMasks;
+
+inline void update_word(std::int16_t* v, std::uint64_t free, std::uint64_t hit, std::int16_t miss_update,
+                        std::int16_t hit_update, std::int16_t lo, std::int16_t hi) {
+#if defined(__SSE2__)
+  const __m128i vm = _mm_set1_epi16(miss_update), vh = _mm_set1_epi16(hit_update);
+  const __m128i vlo = _mm_set1_epi16(lo), vhi = _mm_set1_epi16(hi);
+  for (int k = 0; k < 8; ++k) {
+    const unsigned fb = unsigned(free >> (8 * k)) & 255u, hb = unsigned(hit >> (8 * k)) & 255u;
+    if (!(fb | hb)) continue;
+    const __m128i mf = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kLaneMasks.lanes[fb]));
+    const __m128i mh = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kLaneMasks.lanes[hb]));
+    const __m128i d = _mm_or_si128(_mm_and_si128(mf, vm), _mm_and_si128(mh, vh));
+    __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + 8 * k));
+    x = _mm_min_epi16(_mm_max_epi16(_mm_add_epi16(x, d), vlo), vhi);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(v + 8 * k), x);
+  }
+#else
+  for (std::uint64_t b = free; b; b &= b - 1) {
+    std::int16_t& x = v[std::countr_zero(b)];
+    x = std::int16_t(std::max(int(x) + miss_update, int(lo)));
+  }
+  for (std::uint64_t b = hit; b; b &= b - 1) {
+    std::int16_t& x = v[std::countr_zero(b)];
+    x = std::int16_t(std::min(int(x) + hit_update, int(hi)));
+  }
+#endif
+}
 
 // floor(k / 8) * 8 for negative keys too.
 int floor8(int k) { return (k >> 3) * 8; }
@@ -78,37 +131,52 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
   if (n >= (std::size_t(1) << 24)) throw Error("a scan holds at most 16.7M points", "integrate");
   Scratch& s = *scratch_;
   IntegrationStats stats;
+  auto t = std::chrono::steady_clock::now();
   const double res = config_.voxel_size, inv = 1.0 / res;
   // Points and origin in float, the end of a long ray at max_range: OctoMap's computeUpdate.
   const float o[3] = {float(origin.x()), float(origin.y()), float(origin.z())};
   const int ko[3] = {detail::voxel_key(o[0], inv), detail::voxel_key(o[1], inv), detail::voxel_key(o[2], inv)};
   s.ends.resize(n);
-  s.is_hit.assign(n, 0);
-  Eigen::Vector3i lo(ko[0], ko[1], ko[2]), hi = lo;
+  s.is_hit.resize(n);
   const float max_range_f = float(config_.max_range);
-  for (std::size_t i = 0; i < n; ++i) {
-    const float p[3] = {float(points[i].x()), float(points[i].y()), float(points[i].z())};
-    float d[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]};
-    const double range = std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
-    if (!std::isfinite(range) || range < config_.min_range) {
-      s.ends[i] = {o[0], o[1], o[2]};  // no ray, no hit
-      continue;
-    }
-    ++stats.points;
-    auto& e = s.ends[i];
-    if (range <= config_.max_range) {
-      e = {p[0], p[1], p[2]};
-      s.is_hit[i] = 1;
-    } else {
-      for (float& x : d) x /= float(range);
-      for (int a = 0; a < 3; ++a) e[a] = o[a] + d[a] * max_range_f;
-    }
-    for (int a = 0; a < 3; ++a) {
-      const int k = detail::voxel_key(e[a], inv);
-      lo[a] = std::min(lo[a], k);
-      hi[a] = std::max(hi[a], k);
-    }
-  }
+  struct Box {
+    Eigen::Vector3i lo, hi;
+    std::size_t rays = 0;
+  };
+  const Box box = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, n, 2048), Box{{ko[0], ko[1], ko[2]}, {ko[0], ko[1], ko[2]}, 0},
+      [&](const auto& r, Box b) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) {
+          const float p[3] = {float(points[i].x()), float(points[i].y()), float(points[i].z())};
+          float d[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]};
+          const double range = std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+          auto& e = s.ends[i];
+          s.is_hit[i] = 0;
+          if (!std::isfinite(range) || range < config_.min_range) {
+            e = {o[0], o[1], o[2]};  // no ray, no hit
+            continue;
+          }
+          ++b.rays;
+          if (range <= config_.max_range) {
+            e = {p[0], p[1], p[2]};
+            s.is_hit[i] = 1;
+          } else {
+            for (float& x : d) x /= float(range);
+            for (int a = 0; a < 3; ++a) e[a] = o[a] + d[a] * max_range_f;
+          }
+          for (int a = 0; a < 3; ++a) {
+            const int k = detail::voxel_key(e[a], inv);
+            b.lo[a] = std::min(b.lo[a], k);
+            b.hi[a] = std::max(b.hi[a], k);
+          }
+        }
+        return b;
+      },
+      [](Box a, const Box& b) {
+        return Box{a.lo.cwiseMin(b.lo), a.hi.cwiseMax(b.hi), a.rays + b.rays};
+      });
+  const Eigen::Vector3i lo = box.lo, hi = box.hi;
+  stats.points = box.rays;
   // Blocks over the bounding box, one block of margin for rounding at the ends.
   const Eigen::Vector3i base(floor8(lo.x()) - 8, floor8(lo.y()) - 8, floor8(lo.z()) - 8);
   const Eigen::Vector3i blocks((floor8(hi.x()) - base.x()) / 8 + 2, (floor8(hi.y()) - base.y()) / 8 + 2,
@@ -118,6 +186,7 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
 
   // 1. Free space: rays in parallel, each thread into its own blocks.
   const std::uint64_t scan = ++s.scan;
+  s.hits.resize(n);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const auto& r) {
     Scratch::Local& local = s.locals.local();
     if (local.scan != scan) {
@@ -125,9 +194,19 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
       local.scan = scan;
     }
     detail::BlockMarks& m = local.marks;
-    for (std::size_t i = r.begin(); i != r.end(); ++i)
-      detail::cast_ray(o, s.ends[i].data(), ko, res, inv, base, [&m](int x, int y, int z) { m.mark(x, y, z); });
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      detail::cast_ray(m, o, s.ends[i].data(), ko, res, inv);
+      s.hits[i] = ~std::uint64_t(0);
+      if (!s.is_hit[i]) continue;
+      const int x = detail::voxel_key(s.ends[i][0], inv) - base.x(),
+                y = detail::voxel_key(s.ends[i][1], inv) - base.y(),
+                z = detail::voxel_key(s.ends[i][2], inv) - base.z();
+      const std::uint64_t b = m.block_index(x, y, z);
+      const std::uint64_t off = std::uint64_t(((x & 7) << 6) | ((y & 7) << 3) | (z & 7));
+      s.hits[i] = (((b << 9) | off) << 24) | i;
+    }
   });
+  stats.ms_rays = ms_since(t);
   // 2. Merge: OR the other threads' blocks into one (order-independent).
   detail::BlockMarks* master = nullptr;
   for (Scratch::Local& local : s.locals) {
@@ -149,17 +228,10 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
     local.scan = scan;
     master = &local.marks;
   }
+  stats.ms_merge = ms_since(t);
   // 3. Hits: sorted by voxel, then point index, so eq. (19) sums in a fixed order.
-  s.hits.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!s.is_hit[i]) continue;
-    const int x = detail::voxel_key(s.ends[i][0], inv) - base.x(), y = detail::voxel_key(s.ends[i][1], inv) - base.y(),
-              z = detail::voxel_key(s.ends[i][2], inv) - base.z();
-    const std::uint64_t b = master->block_index(x, y, z);
-    const std::uint64_t off = std::uint64_t(((x & 7) << 6) | ((y & 7) << 3) | (z & 7));
-    s.hits.push_back((((b << 9) | off) << 24) | i);
-  }
   tbb::parallel_sort(s.hits.begin(), s.hits.end());
+  while (!s.hits.empty() && s.hits.back() == ~std::uint64_t(0)) s.hits.pop_back();
   s.hit_offset.clear();
   s.hit_logit.clear();
   for (std::size_t a = 0; a < s.hits.size();) {
@@ -181,11 +253,13 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
     a = b;
   }
   stats.hit_voxels = s.hit_offset.size();
+  stats.ms_hits = ms_since(t);
 
   // 4. Apply: one update per marked voxel, hit beats miss; leaves found in parallel, new ones
   // linked into the trees afterwards (tree structure is only read in the parallel part).
   auto& blks = master->blocks();
   const auto& ids = master->ids();
+  master->spatial_order(s.order);
   s.new_occ.assign(blks.size(), nullptr);
   s.new_trav.assign(blks.size(), nullptr);
   OccTree& occ = grids_->occupancy->tree();
@@ -193,34 +267,30 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
   const std::int16_t hit = hit_, miss = miss_, lo_clamp = lo_, hi_clamp = hi_;
   const float l0 = 0.0f;  // log-odds of the traversability prior p0 = 0.5 (§4.1)
   std::atomic<std::size_t> frees{0};
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blks.size(), 64), [&](const auto& r) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.order.size(), 64), [&](const auto& r) {
     std::size_t local_frees = 0;
-    for (std::size_t j = r.begin(); j != r.end(); ++j) {
+    openvdb::tree::ValueAccessor<OccTree, false> occ_acc(occ);
+    openvdb::tree::ValueAccessor<TravTree, false> trav_acc(trav);
+    for (std::size_t jj = r.begin(); jj != r.end(); ++jj) {
+      const std::uint32_t j = s.order[jj];
       detail::Block& blk = blks[j];
       const Eigen::Vector3i c = base + master->block_origin(ids[j]);
       const openvdb::Coord coord(c.x(), c.y(), c.z());
-      OccLeaf* leaf = occ.probeLeaf(coord);
+      OccLeaf* leaf = occ_acc.probeLeaf(coord);
       if (!leaf) leaf = s.new_occ[j] = new OccLeaf(coord, 0, false);
       std::int16_t* v = leaf->buffer().data();
       auto& mask = leaf->getValueMask();
       for (int w = 0; w < 8; ++w) {
         const std::uint64_t free = blk.free[w] & ~blk.hit[w];
         local_frees += std::size_t(std::popcount(free));
-        for (std::uint64_t bits = free; bits; bits &= bits - 1) {
-          std::int16_t& x = v[w * 64 + std::countr_zero(bits)];
-          x = std::int16_t(std::max(int(x) + miss, int(lo_clamp)));  // D4.4 §4.2 miss, clamped
-        }
-        for (std::uint64_t bits = blk.hit[w]; bits; bits &= bits - 1) {
-          std::int16_t& x = v[w * 64 + std::countr_zero(bits)];
-          x = std::int16_t(std::min(int(x) + hit, int(hi_clamp)));  // hit, clamped
-        }
+        update_word(v + w * 64, free, blk.hit[w], miss, hit, lo_clamp, hi_clamp);
         mask.template getWord<std::uint64_t>(Index(w)) |= free | blk.hit[w];
       }
       TravLeaf* tleaf = nullptr;
       for (std::uint32_t u = blk.hit_begin; u < blk.hit_end; ++u) {
         const float l = s.hit_logit[u];
         if (!std::isfinite(l)) continue;
-        if (!tleaf) tleaf = trav.probeLeaf(coord);
+        if (!tleaf) tleaf = trav_acc.probeLeaf(coord);
         if (!tleaf) tleaf = s.new_trav[j] = new TravLeaf(coord, 0.0f, false);
         const openvdb::Index off = s.hit_offset[u];
         const float prev = tleaf->isValueOn(off) ? tleaf->getValue(off) : l0;
@@ -234,6 +304,7 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
     if (s.new_trav[j]) trav.addLeaf(s.new_trav[j]);
   }
   stats.free_voxels = frees.load();
+  stats.ms_apply = ms_since(t);
   return stats;
 }
 

@@ -1,0 +1,167 @@
+#include "map_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "report_util.hpp"
+#include "sylva/core/config.hpp"
+#include "sylva/core/error.hpp"
+#include "sylva/core/file_util.hpp"
+#include "sylva/io/cloud_io.hpp"
+#include "sylva/io/ply.hpp"
+#include "sylva/io/sequence.hpp"
+#include "sylva/io/trajectory.hpp"
+#include "sylva/map/scan_input.hpp"
+#include "sylva/map/traversability.hpp"
+#include "sylva/map/vdb_map.hpp"
+#include "sylva/odometry/odometry.hpp"
+
+namespace sylva::app {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// Ground truth of a voxel: how many labelled points of a traversable / non-traversable class
+// fell into it over the whole sequence (the simulator's labels).
+struct LabelVotes {
+  std::uint32_t traversable = 0, other = 0;
+};
+std::uint64_t pack(const Eigen::Vector3i& k) {
+  auto u = [](int v) { return std::uint64_t(std::uint32_t(v + (1 << 20)) & 0x1FFFFF); };
+  return (u(k.x()) << 42) | (u(k.y()) << 21) | u(k.z());
+}
+
+}  // namespace
+
+int run_map(const MapArgs& args) {
+  using clock = std::chrono::steady_clock;
+  const auto t_begin = clock::now();
+  if (io::detect_kind(args.input) != io::FileKind::SylvaSequence)
+    throw Error("map reads a sylva sequence directory", args.input);
+  const io::SequenceMeta meta = io::read_sequence_meta(args.input);
+  map::MapConfig config;
+  if (!args.config.empty()) config = load_config<map::MapConfig>(args.config);
+  const double min_range = std::max(config.min_range, meta.lidar.min_range);
+  const SE3 T_base_lidar = io::from_pose_array(meta.lidar.T_base_lidar);
+  const std::size_t frames =
+      args.frames > 0 ? std::min<std::size_t>(std::size_t(args.frames), std::size_t(meta.frames)) : std::size_t(meta.frames);
+  if (frames == 0) throw Error("the sequence holds no scans", args.input);
+
+  // Poses: a trajectory (ground truth at the IMU rate, or a file) or sylva's odometry per scan.
+  std::optional<io::Trajectory> trajectory;
+  std::optional<odometry::LidarInertialOdometry> lio;
+  std::vector<ImuSample> imu;
+  odometry::OdometryConfig od_config;
+  if (args.poses == "gt") {
+    const fs::path gt = fs::path(args.input) / "gt" / "poses_imu.tum";
+    if (!fs::exists(gt)) throw Error("--poses gt needs the simulator's ground truth", gt.string());
+    trajectory = io::read_tum(gt.string());
+  } else if (args.poses == "odometry") {
+    const fs::path imu_csv = fs::path(args.input) / "imu.csv";
+    if (fs::exists(imu_csv)) imu = io::read_imu_csv(imu_csv.string());
+    od_config.use_imu = !imu.empty();
+    lio.emplace(od_config, T_base_lidar, io::from_pose_array(meta.imu.T_base_imu));
+  } else {
+    trajectory = io::read_tum(args.poses);
+  }
+  if (trajectory && trajectory->empty()) throw Error("the trajectory holds no poses", args.poses);
+  std::error_code ec;
+  fs::create_directories(args.out, ec);
+  if (ec) throw Error("cannot create output directory: " + ec.message(), args.out);
+
+  map::VdbMap vdb(config);
+  std::unordered_map<std::uint64_t, LabelVotes> votes;
+  std::vector<double> t_mapping, t_odometry, t_total;
+  std::size_t imu_next = 0, points = 0, labelled_scans = 0;
+  for (std::size_t k = 0; k < frames; ++k) {
+    const auto t0 = clock::now();
+    PointCloud scan = io::read_sequence_scan(args.input, int(k)).cloud;
+    remove_non_finite(scan);
+    const auto [t_start, t_end] = map::scan_time_span(scan);
+    SE3 T_start, T_end;
+    if (lio) {
+      std::vector<ImuSample> batch;
+      while (imu_next < imu.size() && imu[imu_next].t <= t_end + 1e-9) batch.push_back(imu[imu_next++]);
+      const auto t_od = clock::now();
+      const odometry::FrameResult r = lio->register_frame(scan, batch);
+      t_odometry.push_back(std::chrono::duration<double, std::milli>(clock::now() - t_od).count());
+      T_start = r.start_pose, T_end = r.pose;
+    } else {
+      T_start = map::pose_at(trajectory->stamps, trajectory->poses, t_start);
+      T_end = map::pose_at(trajectory->stamps, trajectory->poses, t_end);
+    }
+    const map::WorldScan w = map::world_scan(scan, T_base_lidar, T_start, T_end, min_range);
+    // Ground-truth scores as the per-point input until the network (D4.4 §3) provides them.
+    const std::vector<float> logits = map::logits_from_labels(w.labels, config.score_clamp);
+    labelled_scans += w.labels.empty() ? 0 : 1;
+    const auto t1 = clock::now();
+    vdb.integrate(w.points, w.origin, logits);
+    const auto t2 = clock::now();
+    t_mapping.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    t_total.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
+    points += w.points.size();
+    for (std::size_t i = 0; i < w.labels.size(); ++i) {
+      const auto s = map::class_score(w.labels[i]);
+      if (!s || (w.points[i] - w.origin).norm() > config.max_range) continue;
+      LabelVotes& v = votes[pack(vdb.key(w.points[i]))];
+      (*s > 0.5 ? v.traversable : v.other) += 1;
+    }
+    if (args.progress) std::fprintf(stderr, "\rmap: frame %zu/%zu", k + 1, frames);
+  }
+  if (args.progress) std::fprintf(stderr, "\n");
+
+  // Voxel traversability accuracy: occupied voxels with fused scores, thresholded at p > 0.5
+  // (§4.1), against the majority of the labelled points that fell into them.
+  const std::vector<map::OccupiedVoxel> occupied = vdb.occupied_voxels();
+  std::size_t evaluated = 0, correct = 0, traversable = 0;
+  for (const map::OccupiedVoxel& v : occupied) {
+    traversable += v.p_traversability > 0.5f;
+    const auto it = votes.find(pack(v.key));
+    if (it == votes.end() || !vdb.traversability_probability(v.center)) continue;
+    ++evaluated;
+    correct += (v.p_traversability > 0.5f) == (it->second.traversable > it->second.other);
+  }
+  vdb.save((fs::path(args.out) / "map.vdb").string());
+  io::write_ply((fs::path(args.out) / "map.ply").string(), map::classified_cloud(vdb));
+  const double wall_s = std::chrono::duration<double>(clock::now() - t_begin).count();
+
+  json report;
+  report["sylva_version"] = SYLVA_VERSION;
+  report["input"] = args.input;
+  report["frames"] = frames;
+  report["poses"] = args.poses;
+  report["timing_ms"] = {{"mapping", stats_ms(t_mapping)}, {"total", stats_ms(t_total)}};
+  if (!t_odometry.empty()) report["timing_ms"]["odometry"] = stats_ms(t_odometry);
+  report["hz"] = double(frames) / wall_s;
+  report["map"] = {{"voxels_occupied", occupied.size()},
+                   {"voxels_known", vdb.num_known()},
+                   {"voxels_traversable", traversable},
+                   {"memory_mb", vdb.memory_mb()},
+                   {"voxel_size_m", config.voxel_size},
+                   {"max_range_m", config.max_range},
+                   {"points", points}};
+  if (labelled_scans > 0) {
+    report["map"]["voxel_traversability_accuracy"] = evaluated ? double(correct) / double(evaluated) : 0.0;
+    report["map"]["voxels_evaluated"] = evaluated;
+    report["map"]["traversability_input"] = "ground-truth class scores";
+  }
+  report["peak_rss_mb"] = peak_rss_mb();
+  write_file_atomic((fs::path(args.out) / "report.json").string(), report.dump(2) + "\n");
+
+  std::printf("sylva map: %zu frames (%s poses), mapping %.1f ms/scan (p95 %.1f), %zu occupied of %zu known voxels, %.1f MB\n",
+              frames, args.poses.c_str(), report["timing_ms"]["mapping"]["mean"].get<double>(),
+              report["timing_ms"]["mapping"]["p95"].get<double>(), occupied.size(), vdb.num_known(), vdb.memory_mb());
+  if (report["map"].contains("voxel_traversability_accuracy"))
+    std::printf("  voxel traversability accuracy %.4f over %zu voxels (ground-truth scores as input)\n",
+                report["map"]["voxel_traversability_accuracy"].get<double>(), evaluated);
+  return 0;
+}
+
+}  // namespace sylva::app

@@ -1,0 +1,28 @@
+#pragma once
+// Figures every command's report.json carries (docs/ARCHITECTURE.md "report.json").
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace sylva::app {
+
+// {"mean", "p50", "p95", "max"} of durations in ms; {} when there are none.
+inline nlohmann::json stats_ms(std::vector<double> v) {
+  if (v.empty()) return nlohmann::json::object();
+  std::sort(v.begin(), v.end());
+  double sum = 0;
+  for (double x : v) sum += x;
+  auto pct = [&](double p) { return v[std::min(v.size() - 1, std::size_t(p * double(v.size() - 1) + 0.5))]; };
+  return {{"mean", sum / double(v.size())}, {"p50", pct(0.5)}, {"p95", pct(0.95)}, {"max", v.back()}};
+}
+
+inline double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
+
+}  // namespace sylva::app
