@@ -8,6 +8,11 @@ target_link_libraries(sylva_compare_real PRIVATE sylva_io)
 target_compile_definitions(sylva_compare_real PRIVATE SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}"
                                                       SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# sylva's VDB map against OctoMap, the peer to beat (issue 6, docs/RESULTS.md "Map").
+find_package(octomap REQUIRED)
+add_executable(sylva_bench_map bench_map.cpp)
+target_link_libraries(sylva_bench_map PRIVATE sylva_map sylva_sim sylva_io TBB::tbb octomap octomath)
+
 # ROS 2 bag reading/writing throughput (issue 10, docs/RESULTS.md "ROS 2 recordings").
 add_executable(sylva_bench_ros bench_ros.cpp)
 target_link_libraries(sylva_bench_ros PRIVATE sylva_ros benchmark::benchmark)
