@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <random>
 
 #include "sylva/io/byte_reader.hpp"
 #include "sylva/ros/bag.hpp"
@@ -168,4 +169,30 @@ TEST(Bag, PickTopicByType) {
   EXPECT_NE(error_of([&] { pick_topic(*bag, "sensor_msgs/msg/Imu", "/a/points", "--imu-topic", p); }).find("is sensor_msgs/msg/PointCloud2"),
             std::string::npos);
   EXPECT_EQ(pick_topic(*bag, "sensor_msgs/msg/Image", "", "--camera-topic", p), "");
+}
+
+// Random byte flips and cuts: every outcome is a clean read or a sylva::Error.
+TEST(Mcap, RandomCorruptionNeverCrashes) {
+  TempDir dir;
+  const std::string p = dir.file("b.mcap");
+  write_bag(p, McapCompression::Lz4);
+  const std::string b = slurp(p);
+  std::mt19937 rng(7);
+  std::size_t errors = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::string bad = b;
+    const int flips = 1 + int(rng() % 4);
+    for (int k = 0; k < flips; ++k) bad[rng() % bad.size()] = char(rng());
+    if (trial % 3 == 0) bad.resize(rng() % bad.size());
+    try {
+      McapReader r(bad, "fuzz");
+      r.read_messages({}, [](const McapChannel& ch, const McapMessage& m) {
+        if (ch.topic == "/odom") decode<Odometry>(m.data, "odom");
+        else decode<TFMessage>(m.data, "tf");
+      });
+    } catch (const sylva::Error&) {
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 50u);
 }
