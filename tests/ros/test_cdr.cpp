@@ -85,8 +85,17 @@ TEST(Cdr, EveryMessageRoundTrips) {
   EXPECT_EQ(o2.twist.angular.z, 0.5);
 
   TFMessage tf;
-  tf.transforms.push_back({{{1, 2}, "base_link"}, "lidar", {{0.1, 0.2, 0.3}, {0, 0, 0, 1}}});
-  tf.transforms.push_back({{{1, 2}, "base_link"}, "imu", {{-1, 0, 0}, {1, 0, 0, 0}}});
+  // Built field by field: g++ 12 warns falsely (-Wmaybe-uninitialized) on the nested braces.
+  auto add = [&](const char* child, Vector3 t, Quaternion q) {
+    TransformStamped ts;
+    ts.header.stamp = {1, 2};
+    ts.header.frame_id = "base_link";
+    ts.child_frame_id = child;
+    ts.transform = {t, q};
+    tf.transforms.push_back(ts);
+  };
+  add("lidar", {0.1, 0.2, 0.3}, {0, 0, 0, 1});
+  add("imu", {-1, 0, 0}, {1, 0, 0, 0});
   const TFMessage tf2 = decode<TFMessage>(encode(tf), "");
   ASSERT_EQ(tf2.transforms.size(), 2u);
   EXPECT_EQ(tf2.transforms[1].child_frame_id, "imu");
