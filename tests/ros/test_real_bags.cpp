@@ -1,9 +1,13 @@
 // The real bags in ../shared/data/rosbag2. Expected counts were read independently:
 // tf_example with python3's sqlite3 module (SELECT topic, COUNT(*) ... GROUP BY topic_id),
 // nav2_turtlebot.mcap with @mcap/core's McapStreamReader (tests/ros/js/check.mjs).
-#include <gtest/gtest.h>
+#include <sys/wait.h>
 
+#include <algorithm>
 #include <map>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "sylva/ros/bag.hpp"
 #include "sylva/ros/messages.hpp"
@@ -95,4 +99,64 @@ TEST(RealBags, TruncatedRealFilesAreErrors) {
             "no error");
   sylva::testing::spit(dir.file("fake.db3"), "hello");
   EXPECT_NE(error_of([&] { open_bag(dir.file("fake.db3")); }).find("not an sqlite3"), std::string::npos);
+}
+
+namespace {
+std::string run_sylva(const std::string& args, int& code) {
+  sylva::testing::TempDir dir;
+  const std::string cmd = std::string(SYLVA_BINARY) + " " + args + " >" + dir.file("out") + " 2>" + dir.file("err");
+  const int status = std::system(cmd.c_str());
+  code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return sylva::testing::slurp(dir.file("out")) + sylva::testing::slurp(dir.file("err"));
+}
+}  // namespace
+
+// The acceptance commands, through the CLI.
+TEST(RealBags, SylvaInfoJson) {
+  SYLVA_REQUIRE_DATA("rosbag2/nav2_turtlebot.mcap");
+  SYLVA_REQUIRE_DATA("ouster/OS-1-128_v2.3.0_1024x10_lb_n3.pcap");
+  int code = -1;
+  auto j = nlohmann::json::parse(run_sylva("info " + data("rosbag2/nav2_turtlebot.mcap").string() + " --json", code));
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(j["kind"], "mcap");
+  EXPECT_EQ(j["topics"].size(), 4u);
+  EXPECT_EQ(j["messages"], 8197);
+  j = nlohmann::json::parse(run_sylva("info " + data("rosbag2/tf_example").string() + " --json", code));
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(j["kind"], "rosbag2");
+  EXPECT_EQ(j["topics"][1]["name"], "/tf");
+  EXPECT_EQ(j["topics"][1]["message_count"], 517);
+  j = nlohmann::json::parse(run_sylva("info " + data("ouster/OS-1-128_v2.3.0_1024x10_lb_n3.pcap").string() + " --json", code));
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(j["scans"], 3);
+  EXPECT_EQ(j["scan_list"][2]["points"], 107532);
+  EXPECT_EQ(j["imu"]["samples"], 30);
+  // A cut bag: exit 1 and one line "sylva: error: ... (path)".
+  sylva::testing::TempDir dir;
+  const std::string cut = sylva::testing::truncated_copy(data("rosbag2/nav2_turtlebot.mcap"), 3000, dir, "cut.mcap");
+  const std::string err = run_sylva("info " + cut, code);
+  EXPECT_EQ(code, 1);
+  EXPECT_EQ(err.rfind("sylva: error: ", 0), 0u) << err;
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+}
+
+// A rosbag2 directory whose storage is MCAP (the default since Iron).
+TEST(RealBags, Rosbag2DirectoryWithMcapStorage) {
+  SYLVA_REQUIRE_DATA("rosbag2/nav2_turtlebot.mcap");
+  sylva::testing::TempDir dir;
+  std::filesystem::copy_file(data("rosbag2/nav2_turtlebot.mcap"), dir.path() / "nav2_0.mcap");
+  sylva::testing::spit(dir.path() / "metadata.yaml",
+                       "rosbag2_bagfile_information:\n  version: 8\n  storage_identifier: mcap\n"
+                       "  relative_file_paths:\n    - nav2_0.mcap\n  topics_with_message_count:\n"
+                       "    - topic_metadata:\n        name: /odom\n        type: nav_msgs/msg/Odometry\n"
+                       "      message_count: 2000\n");
+  const auto bag = open_bag(dir.path().string());
+  EXPECT_EQ(bag->topic("/odom")->message_count, 2639u);
+  // metadata.yaml says 2000: reported, the storage's count wins.
+  const auto s = bag->storage();
+  ASSERT_TRUE(s.contains("metadata_count_mismatch"));
+  EXPECT_EQ(s["metadata_count_mismatch"][0]["metadata_yaml"], 2000);
+  std::size_t n = 0;
+  bag->read({"/odom"}, [&](const BagMessage&) { ++n; });
+  EXPECT_EQ(n, 2639u);
 }
