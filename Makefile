@@ -24,8 +24,10 @@ test: build
 demo: build
 	@bash scripts/demo.sh $(BUILD_DIR)/sylva $(DATA)
 
+# Ends with the map's OctoMap comparison line (issue 6): vdb_vs_octomap speedup=... agreement=...
 bench: build
 	@$(BUILD_DIR)/bench/sylva_bench --benchmark_min_time=0.2
+	@$(BUILD_DIR)/bench/sylva_bench_map --frames 10 --skip 20
 
 # Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (CMakePresets.json: asan).
 asan: deps
