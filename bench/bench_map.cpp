@@ -7,6 +7,7 @@
 // Without --seq it simulates `ugv-trail --frames K+N --seed 1` into the temp directory once.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -33,6 +34,12 @@ namespace {
 
 double ms_since(clock_type::time_point t0) {
   return std::chrono::duration<double, std::milli>(clock_type::now() - t0).count();
+}
+
+double cpu_ms() {  // this process, all threads
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
 }
 
 double mean(const std::vector<double>& v) {
@@ -129,10 +136,11 @@ int main(int argc, char** argv) {
                 meta.lidar.model.c_str(), skip, skip + frames - 1, double(points) / frames, config.voxel_size,
                 config.max_range);
 
-    auto run_sylva = [&](int n_threads, std::vector<double>& ms, sylva::map::IntegrationStats& sum) {
+    auto run_sylva = [&](int n_threads, std::vector<double>& ms, sylva::map::IntegrationStats& sum, double& cpu) {
       tbb::global_control gc(tbb::global_control::max_allowed_parallelism,
                              n_threads > 0 ? std::size_t(n_threads) : std::size_t(tbb::this_task_arena::max_concurrency()));
       sylva::map::VdbMap map(config);
+      const double c0 = cpu_ms();
       for (std::size_t k = 0; k < scans.size(); ++k) {
         const auto t0 = clock_type::now();
         const auto st = map.integrate(scans[k].points, scans[k].origin, logits[k]);
@@ -141,12 +149,14 @@ int main(int argc, char** argv) {
         sum.ms_hits += st.ms_hits / double(scans.size()), sum.ms_apply += st.ms_apply / double(scans.size());
         sum.free_voxels += st.free_voxels / scans.size(), sum.hit_voxels += st.hit_voxels / scans.size();
       }
+      cpu = (cpu_ms() - c0) / double(scans.size());
       return map;
     };
     std::vector<double> ms_one, ms_all;
     sylva::map::IntegrationStats st_one, st_all;
-    run_sylva(1, ms_one, st_one);
-    const sylva::map::VdbMap map = run_sylva(threads, ms_all, st_all);
+    double cpu_one = 0, cpu_all = 0;
+    run_sylva(1, ms_one, st_one, cpu_one);
+    const sylva::map::VdbMap map = run_sylva(threads, ms_all, st_all, cpu_all);
     const int used_threads = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
 
     for (const auto* st : {&st_all, &st_one})
@@ -157,7 +167,8 @@ int main(int argc, char** argv) {
     for (double x : ms_all) std::printf(" %.1f", x);
     std::printf("\n");
     if (sylva_only) {
-      std::printf("sylva %d thread(s): %.1f ms/scan; 1 thread %.1f ms/scan\n", used_threads, mean(ms_all), mean(ms_one));
+      std::printf("sylva %d thread(s): %.1f ms/scan wall, %.1f ms CPU; 1 thread %.1f ms/scan wall, %.1f ms CPU\n",
+                  used_threads, mean(ms_all), cpu_all, mean(ms_one), cpu_one);
       return 0;
     }
     octomap::OcTree tree(config.voxel_size);
@@ -178,8 +189,8 @@ int main(int argc, char** argv) {
 
     const Agreement a = compare(map, tree);
     const double sylva_ms = mean(ms_all), octo_ms = mean(ms_octo);
-    std::printf("sylva  %d thread(s): %.1f ms/scan (max %.1f); 1 thread: %.1f ms/scan\n", used_threads, sylva_ms,
-                *std::max_element(ms_all.begin(), ms_all.end()), mean(ms_one));
+    std::printf("sylva  %d thread(s): %.1f ms/scan wall (max %.1f), %.1f ms CPU; 1 thread: %.1f ms/scan wall, %.1f ms CPU\n",
+                used_threads, sylva_ms, *std::max_element(ms_all.begin(), ms_all.end()), cpu_all, mean(ms_one), cpu_one);
     std::printf("octomap insertPointCloud (1 thread): %.1f ms/scan\n", octo_ms);
     std::printf("memory: sylva %.1f MB (%zu voxels known, %zu occupied), octomap %.1f MB (%zu leaf nodes)\n",
                 map.memory_mb(), map.num_known(), map.num_occupied(), double(tree.memoryUsage()) / (1024.0 * 1024.0),

@@ -14,11 +14,15 @@
 
 namespace sylva::map::detail {
 
-// One 8x8x8 block; bit (y & 7) * 8 + (z & 7) of word x & 7 is the VDB leaf offset x*64 + y*8 + z.
-struct Block {
+// One 8x8x8 block of free marks, one cache line; bit (y & 7) * 8 + (z & 7) of word x & 7 is the
+// VDB leaf offset x*64 + y*8 + z.
+struct alignas(64) Block {
   std::uint64_t free[8] = {};
+};
+// The hit voxels of a block (same layout) and its range in the scan's list of hit voxels.
+struct BlockHits {
   std::uint64_t hit[8] = {};
-  std::uint32_t hit_begin = 0, hit_end = 0;  // this block's range in the scan's hit list
+  std::uint32_t begin = 0, end = 0;
 };
 
 // Blocks over a scan's bounding box: a dense directory of block slots, storage only for the
@@ -39,15 +43,17 @@ class BlockMarks {
   std::uint32_t block_index(int rx, int ry, int rz) const {
     return (std::uint32_t(rx >> 3) * ny_ + std::uint32_t(ry >> 3)) * nz_ + std::uint32_t(rz >> 3);
   }
-  Block& block(std::uint32_t b) {
+  // Pool index of block b, allocated on first use.
+  std::uint32_t index(std::uint32_t b) {
     std::uint32_t& slot = dir_[b];
     if (slot == 0) {
       pool_.emplace_back();
       ids_.push_back(b);
       slot = std::uint32_t(pool_.size());
     }
-    return pool_[slot - 1];
+    return slot - 1;
   }
+  Block& block(std::uint32_t b) { return pool_[index(b)]; }
   // Pool indices in directory (x-major spatial) order: leaf after neighbouring leaf.
   void spatial_order(std::vector<std::uint32_t>& out) const {
     out.clear();
@@ -80,8 +86,8 @@ inline int voxel_key(double c, double inv_resolution) { return int(std::floor(in
 // segment enters before the end's voxel (excluded); none if both are in one voxel. The
 // arithmetic is OctoMap's computeRayKeys (Amanatides & Woo with a float direction, double step
 // times, the same tie-breaking and the same stop when rounding steps past the end's voxel), so
-// that both maps carve the same voxels (D4.4 §4.2). The axes are unrolled so that the state
-// stays in registers, and the block changes only when a step leaves the 8^3 block.
+// that both maps carve the same voxels (D4.4 §4.2). The state stays in registers, and the block
+// changes only when a step leaves the 8^3 block.
 inline void cast_ray(BlockMarks& m, const float o[3], const float e[3], const int ko[3], double resolution,
                      double inv_resolution) {
   const int ke[3] = {voxel_key(e[0], inv_resolution), voxel_key(e[1], inv_resolution),
@@ -122,44 +128,38 @@ inline void cast_ray(BlockMarks& m, const float o[3], const float e[3], const in
   const int sx = step[0], sy = step[1], sz = step[2];
   bool origin = true;
   for (;;) {
-    // The axis through which the ray leaves the current voxel (OctoMap's tie-breaking); a voxel
+    // The axis through which the ray leaves the current voxel, with OctoMap's tie-breaking,
+    // selected without branches (the axis sequence of a ray defeats branch prediction); a voxel
     // the ray leaves beyond the segment's length is past the end: stop (rounding only).
-    int axis;
-    double t_exit;
-    if (tx < ty) {
-      if (tx < tz) axis = 0, t_exit = tx;
-      else axis = 2, t_exit = tz;
-    } else {
-      if (ty < tz) axis = 1, t_exit = ty;
-      else axis = 2, t_exit = tz;
-    }
+    const bool ax = (tx < ty) & (tx < tz);
+    const bool ay = !(tx < ty) & (ty < tz);
+    const bool az = !ax & !ay;
+    const double t_exit = ax ? tx : ay ? ty : tz;
     if (!origin && t_exit > length) break;
     origin = false;
     bits |= std::uint64_t(1) << bit;
-    bool leaves_block;
-    if (axis == 0) {
-      tx += dtx, x += sx, lx += sx;
-      leaves_block = unsigned(lx) > 7u;
-      if (leaves_block) lx &= 7, bi = std::uint32_t(std::int64_t(bi) + bsx);
+    tx += ax ? dtx : 0.0;
+    ty += ay ? dty : 0.0;
+    tz += az ? dtz : 0.0;
+    const int mx = ax ? sx : 0, my = ay ? sy : 0, mz = az ? sz : 0;
+    x += mx, y += my, z += mz;
+    lx += mx, ly += my, lz += mz;
+    bit += 8 * my + mz;
+    const bool leaves_block = (unsigned(lx) | unsigned(ly) | unsigned(lz)) > 7u;
+    if (ax) {  // another word of the block
       *word |= bits;
       bits = 0;
-      if (!leaves_block) word = &blk->free[lx];
-    } else if (axis == 1) {
-      ty += dty, y += sy, ly += sy, bit += 8 * sy;
-      leaves_block = unsigned(ly) > 7u;
-      if (leaves_block) ly &= 7, bi = std::uint32_t(std::int64_t(bi) + bsy), bit = (ly << 3) | lz;
-    } else {
-      tz += dtz, z += sz, lz += sz, bit += sz;
-      leaves_block = unsigned(lz) > 7u;
-      if (leaves_block) lz &= 7, bi = std::uint32_t(std::int64_t(bi) + bsz), bit = (ly << 3) | lz;
     }
     if (--remaining == 0 && x == ex && y == ey && z == ez) break;  // the end's voxel is not free
     if (leaves_block) {
+      bi = std::uint32_t(std::int64_t(bi) + (ax ? bsx : ay ? bsy : bsz));
+      lx &= 7, ly &= 7, lz &= 7;
+      bit = (ly << 3) | lz;
       *word |= bits;
       bits = 0;
       blk = &m.block(bi);
-      word = &blk->free[lx];
     }
+    word = &blk->free[lx];
   }
   *word |= bits;
 }

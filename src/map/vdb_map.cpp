@@ -34,6 +34,7 @@ struct VdbMap::Scratch {
   std::vector<std::uint64_t> hits;      // (block << 9 | leaf offset) << 24 | point index, sorted
   std::vector<std::uint16_t> hit_offset;  // per distinct hit voxel
   std::vector<float> hit_logit;           // eq. (19) mean, NaN without scores
+  std::vector<detail::BlockHits> block_hits;  // per block of the merged marks
   std::vector<std::uint32_t> order;     // blocks in spatial order
   std::vector<OccLeaf*> new_occ;
   std::vector<TravLeaf*> new_trav;
@@ -232,6 +233,7 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
   // 3. Hits: sorted by voxel, then point index, so eq. (19) sums in a fixed order.
   tbb::parallel_sort(s.hits.begin(), s.hits.end());
   while (!s.hits.empty() && s.hits.back() == ~std::uint64_t(0)) s.hits.pop_back();
+  s.block_hits.assign(master->blocks().size(), detail::BlockHits{});
   s.hit_offset.clear();
   s.hit_logit.clear();
   for (std::size_t a = 0; a < s.hits.size();) {
@@ -243,15 +245,18 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
       if (std::isfinite(l)) sum += l, ++count;
     }
     const auto u = std::uint32_t(s.hit_offset.size());
-    detail::Block& blk = master->block(std::uint32_t(voxel >> 9));
-    if (blk.hit_end == 0) blk.hit_begin = u;
-    blk.hit_end = u + 1;
+    const std::uint32_t j = master->index(std::uint32_t(voxel >> 9));
+    if (j >= s.block_hits.size()) s.block_hits.resize(std::max<std::size_t>(j + 1, master->blocks().size()));
+    detail::BlockHits& blk = s.block_hits[j];
+    if (blk.end == 0) blk.begin = u;
+    blk.end = u + 1;
     const auto off = std::uint16_t(voxel & 511);
     blk.hit[off >> 6] |= std::uint64_t(1) << (off & 63);
     s.hit_offset.push_back(off);
     s.hit_logit.push_back(count ? float(sum / double(count)) : NAN);  // D4.4 eq. (19)
     a = b;
   }
+  s.block_hits.resize(master->blocks().size());
   stats.hit_voxels = s.hit_offset.size();
   stats.ms_hits = ms_since(t);
 
@@ -273,7 +278,8 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
     openvdb::tree::ValueAccessor<TravTree, false> trav_acc(trav);
     for (std::size_t jj = r.begin(); jj != r.end(); ++jj) {
       const std::uint32_t j = s.order[jj];
-      detail::Block& blk = blks[j];
+      const detail::Block& blk = blks[j];
+      const detail::BlockHits& bh = s.block_hits[j];
       const Eigen::Vector3i c = base + master->block_origin(ids[j]);
       const openvdb::Coord coord(c.x(), c.y(), c.z());
       OccLeaf* leaf = occ_acc.probeLeaf(coord);
@@ -281,13 +287,13 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
       std::int16_t* v = leaf->buffer().data();
       auto& mask = leaf->getValueMask();
       for (int w = 0; w < 8; ++w) {
-        const std::uint64_t free = blk.free[w] & ~blk.hit[w];
+        const std::uint64_t free = blk.free[w] & ~bh.hit[w];
         local_frees += std::size_t(std::popcount(free));
-        update_word(v + w * 64, free, blk.hit[w], miss, hit, lo_clamp, hi_clamp);
-        mask.template getWord<std::uint64_t>(Index(w)) |= free | blk.hit[w];
+        update_word(v + w * 64, free, bh.hit[w], miss, hit, lo_clamp, hi_clamp);
+        mask.template getWord<std::uint64_t>(Index(w)) |= free | bh.hit[w];
       }
       TravLeaf* tleaf = nullptr;
-      for (std::uint32_t u = blk.hit_begin; u < blk.hit_end; ++u) {
+      for (std::uint32_t u = bh.begin; u < bh.end; ++u) {
         const float l = s.hit_logit[u];
         if (!std::isfinite(l)) continue;
         if (!tleaf) tleaf = trav_acc.probeLeaf(coord);
