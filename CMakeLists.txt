@@ -42,6 +42,7 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 # OpenVDB 10 (Debian) ships only a find module; TBB::tbb is already defined above.
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
 
 add_subdirectory(src/core)
 add_subdirectory(src/io)
@@ -50,6 +51,7 @@ add_subdirectory(src/eval)
 add_subdirectory(src/odometry)
 add_subdirectory(src/ros)
 add_subdirectory(src/map)
+add_subdirectory(src/fusion)
 add_subdirectory(apps/sylva)
 
 if(SYLVA_BUILD_TESTS)
