@@ -51,6 +51,7 @@ add_subdirectory(src/eval)
 add_subdirectory(src/odometry)
 add_subdirectory(src/ros)
 add_subdirectory(src/map)
+add_subdirectory(src/grid)
 add_subdirectory(src/fusion)
 add_subdirectory(apps/sylva)
 

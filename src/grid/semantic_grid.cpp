@@ -1,0 +1,199 @@
+#include "sylva/grid/semantic_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "sylva/core/error.hpp"
+#include "sylva/grid/layers.hpp"
+
+namespace sylva::grid {
+
+namespace {
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr std::uint32_t kOutside = std::numeric_limits<std::uint32_t>::max();
+constexpr std::uint16_t kNoSemantics = 0xFFFF;
+float logit(double p) { return float(std::log(p / (1.0 - p))); }
+}  // namespace
+
+void validate(const GridConfig& c) {
+  auto bad = [](const char* f) { throw Error("invalid grid config value", f); };
+  if (!(c.resolution > 0)) bad("resolution");
+  if (!(c.length >= 2 * c.resolution) || c.length / c.resolution > 20000) bad("length");
+  if (!(c.ground_filter_radius >= 0)) bad("ground_filter_radius");
+  if (!(c.robot_height >= 0)) bad("robot_height");
+  if (!(c.max_height > c.obstacle_threshold)) bad("max_height");
+  if (!(c.probability_clamp > 0 && c.probability_clamp < 0.5)) bad("probability_clamp");
+  if (!(c.p_hit > 0.5 && c.p_hit < 1)) bad("p_hit");
+  if (!(c.p_miss > 0 && c.p_miss < 0.5)) bad("p_miss");
+  if (!(c.log_odds_min < c.log_odds_max)) bad("log_odds_min");
+  for (int k : c.obstacle_classes)
+    if (k < 0 || k >= kNumClasses) bad("obstacle_classes");
+  for (int k : c.traversable_classes)
+    if (k < 0 || k >= kNumClasses) bad("traversable_classes");
+  if (!(c.elevation.sigma_min > 0)) bad("elevation.sigma_min");
+}
+
+SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
+    : config_(config),
+      robot_height_(robot_height > 0 ? robot_height : config.robot_height),
+      map_(config.resolution, int(std::lround(config.length / config.resolution))) {
+  validate(config_);
+  if (!(robot_height_ > config_.obstacle_threshold && robot_height_ < config_.max_height))
+    throw Error("grid robot height must lie between obstacle_threshold and max_height", std::to_string(robot_height_));
+  ground_min_ = map_.add_layer(layer::kGroundMin, kNaN);
+  ground_ = map_.add_layer(layer::kGround, kNaN);
+  ground_class_ = map_.add_layer(layer::kGroundClass, kNaN);
+  obstacle_class_l_ = map_.add_layer(layer::kObstacleClass, kNaN);
+  obstacle_lo_ = map_.add_layer(layer::kObstacleLogOdds, kNaN);
+  sky_lo_ = map_.add_layer(layer::kSkyLogOdds, kNaN);
+  obstacle_ = map_.add_layer(layer::kObstacle, kNaN);
+  sky_ = map_.add_layer(layer::kSky, kNaN);
+  elevation_ = map_.add_layer(layer::kElevation, kNaN);
+  elevation_var_ = map_.add_layer(layer::kElevationVariance, kNaN);
+  elevation_scan_ = map_.add_layer("elevation_scan", kNaN);
+  merged_ = map_.add_layer(layer::kMerged, kNaN);
+  slope_elevation_ = map_.add_layer(layer::kSlopeElevation, kNaN);
+  slope_merged_ = map_.add_layer(layer::kSlopeMerged, kNaN);
+  for (int c = 0; c < kNumClasses; ++c) {
+    ground_class_layers_.push_back(map_.add_layer(std::string("log_odds_ground_") + class_name(std::uint16_t(c)), 0.f));
+    obstacle_class_layers_.push_back(map_.add_layer(std::string("log_odds_obstacle_") + class_name(std::uint16_t(c)), 0.f));
+  }
+  obstacle_class_.assign(kNumClasses, false);
+  traversable_class_.assign(kNumClasses, false);
+  for (int k : config_.obstacle_classes) obstacle_class_[std::size_t(k)] = true;
+  for (int k : config_.traversable_classes) traversable_class_[std::size_t(k)] = true;
+  const std::size_t cells = std::size_t(map_.size()) * std::size_t(map_.size());
+  counts_ground_.assign(cells * kNumClasses, 0.f);
+  counts_obstacle_.assign(cells * kNumClasses, 0.f);
+  obstacle_weight_.assign(cells, 0.f);
+  sky_hits_.assign(cells, 0.f);
+  touched_flag_.assign(cells, 0);
+}
+
+void SemanticGrid::integrate(const PointCloud& cloud, const Eigen::Vector3d& origin) {
+  cloud.check_consistent("semantic grid input");
+  const ExtraField* conf = cloud.extra("confidence");
+  const double min_r2 = config_.min_range * config_.min_range, max_r2 = config_.max_range * config_.max_range;
+  const ElevationMapConfig& e = config_.elevation;
+  hits_.reserve(hits_.size() + cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d& p = cloud.xyz[i];
+    const double r2 = (p - origin).squaredNorm();
+    if (!(r2 >= min_r2 && r2 <= max_r2)) continue;  // also drops NaN
+    const double sigma = e.sigma_min + e.sigma_per_m * std::sqrt(r2);  // range-dependent noise
+    Hit h;
+    h.x = p.x(), h.y = p.y(), h.z = float(p.z());
+    h.variance = float(std::clamp(sigma * sigma, e.min_variance, e.max_variance));
+    // kNoSemantics: the cloud has no labels at all (geometry only); class 0 (unknown, e.g. outside the
+    // camera) adds no class hit and no obstacle hit.
+    h.label = !cloud.has_label() ? kNoSemantics : (cloud.label[i] < kNumClasses ? cloud.label[i] : std::uint16_t(0));
+    h.weight = conf ? float(std::clamp(conf->values[i], 0.0, 1.0)) : 1.f;
+    hits_.push_back(h);
+  }
+}
+
+void SemanticGrid::update(const Eigen::Vector3d& base) {
+  map_.move_to(base.head<2>());
+  const float scan = float(steps_ % (1u << 24));
+  std::vector<float>& gmin = map_.data(ground_min_);
+  std::vector<float>& elev = map_.data(elevation_);
+  std::vector<float>& evar = map_.data(elevation_var_);
+  std::vector<float>& escan = map_.data(elevation_scan_);
+  const float elev_max = float(base.z() + config_.elevation.max_height_above_base);
+  // ON §IV-B: h+ = min(h-, h(q)); the baseline elevation map fuses the same points.
+  slots_.assign(hits_.size(), kOutside);
+  touched_.clear();
+  for (std::size_t k = 0; k < hits_.size(); ++k) {
+    const Hit& h = hits_[k];
+    const Eigen::Vector2i g = map_.lattice(Eigen::Vector2d(h.x, h.y));
+    if (!map_.contains(g)) continue;
+    const std::size_t s = map_.slot(g);
+    slots_[k] = std::uint32_t(s);
+    if (!(gmin[s] <= h.z)) gmin[s] = h.z;
+    if (h.z <= elev_max) fuse_height(elev[s], evar[s], escan[s], h.z, h.variance, scan, config_.elevation);
+    if (!touched_flag_[s]) touched_flag_[s] = 1, touched_.push_back(std::uint32_t(s));
+  }
+  circular_mean_filter(map_, ground_min_, ground_, config_.ground_filter_radius);
+
+  // ON §IV-C: sectors relative to the smoothed ground; per-cell hits of this step.
+  const std::vector<float>& ground = map_.data(ground_);
+  for (std::size_t k = 0; k < hits_.size(); ++k) {
+    if (slots_[k] == kOutside) continue;
+    const Hit& h = hits_[k];
+    const std::size_t s = slots_[k];
+    const Sector sec = sector_of(double(h.z) - ground[s], config_.obstacle_threshold, robot_height_, config_.max_height);
+    const bool labelled = h.label != kNoSemantics && h.label != 0;
+    if (sec == Sector::Ground) {
+      if (labelled) counts_ground_[s * kNumClasses + h.label] += h.weight;
+    } else if (sec == Sector::Obstacle) {
+      if (labelled) counts_obstacle_[s * kNumClasses + h.label] += h.weight;
+      if (h.label == kNoSemantics) obstacle_weight_[s] += 1.f;
+      else if (labelled && obstacle_class_[h.label]) obstacle_weight_[s] += h.weight;
+    } else if (sec == Sector::Sky) {
+      sky_hits_[s] += 1.f;  // geometry only
+    }
+  }
+  hits_.clear();
+
+  // ON §IV-D log-odds class layers; ON §IV-E obstacle and sky layers (every observed cell gets p_miss).
+  float* Lg[kNumClasses];
+  float* Lo[kNumClasses];
+  for (int c = 0; c < kNumClasses; ++c) Lg[c] = map_.data(ground_class_layers_[std::size_t(c)]).data();
+  for (int c = 0; c < kNumClasses; ++c) Lo[c] = map_.data(obstacle_class_layers_[std::size_t(c)]).data();
+  std::vector<float>& gclass = map_.data(ground_class_);
+  std::vector<float>& oclass = map_.data(obstacle_class_l_);
+  std::vector<float>& olo = map_.data(obstacle_lo_);
+  std::vector<float>& slo = map_.data(sky_lo_);
+  std::vector<float>& obst = map_.data(obstacle_);
+  std::vector<float>& sky = map_.data(sky_);
+  const float l_hit = logit(config_.p_hit), l_miss = logit(config_.p_miss);
+  const float lo = float(config_.log_odds_min), hi = float(config_.log_odds_max), occ = float(config_.occupied_log_odds);
+  for (const std::uint32_t s : touched_) {
+    float* ng = &counts_ground_[std::size_t(s) * kNumClasses];
+    float* no = &counts_obstacle_[std::size_t(s) * kNumClasses];
+    float tg = 0, to = 0;
+    for (int c = 0; c < kNumClasses; ++c) tg += ng[c], to += no[c];
+    if (tg > 0) {
+      accumulate_class_log_odds(Lg, s, ng, kNumClasses, config_.probability_clamp, config_.class_log_odds_limit);
+      gclass[s] = float(argmax_class(Lg, s, kNumClasses));
+    }
+    if (to > 0) {
+      accumulate_class_log_odds(Lo, s, no, kNumClasses, config_.probability_clamp, config_.class_log_odds_limit);
+      oclass[s] = float(argmax_class(Lo, s, kNumClasses));
+    }
+    const bool obstacle_hit = obstacle_weight_[s] >= float(config_.min_obstacle_weight);
+    const bool sky_hit = sky_hits_[s] >= float(config_.min_sky_hits);
+    olo[s] = occupancy_update(std::isnan(olo[s]) ? 0.f : olo[s], obstacle_hit, l_hit, l_miss, lo, hi);
+    slo[s] = occupancy_update(std::isnan(slo[s]) ? 0.f : slo[s], sky_hit, l_hit, l_miss, lo, hi);
+    obst[s] = olo[s] > occ ? 1.f : 0.f;
+    sky[s] = slo[s] > occ ? 1.f : 0.f;
+    std::fill_n(ng, kNumClasses, 0.f);
+    std::fill_n(no, kNumClasses, 0.f);
+    obstacle_weight_[s] = sky_hits_[s] = 0.f;
+    touched_flag_[s] = 0;
+  }
+
+  // ON §IV-F: merged map, then slopes of both elevation maps.
+  const std::size_t cells = elev.size();
+  for (std::size_t s = 0; s < cells; ++s) merge_cell(s);
+  slope_filter(map_, elevation_, slope_elevation_);
+  slope_filter(map_, merged_, slope_merged_);
+  ++steps_;
+}
+
+// ON §IV-F, Fig. 3: rigid obstacles keep the elevation map; overhangs above the robot (sky) and
+// traversable classes (vegetation raising the elevation map) take the smoothed ground.
+void SemanticGrid::merge_cell(std::size_t s) {
+  const float e = map_.data(elevation_)[s], g = map_.data(ground_)[s];
+  float& m = map_.data(merged_)[s];
+  m = e;
+  if (std::isnan(e) || std::isnan(g) || map_.data(obstacle_)[s] == 1.f) return;
+  const float gc = map_.data(ground_class_)[s], oc = map_.data(obstacle_class_l_)[s];
+  const bool traversable = map_.data(sky_)[s] == 1.f || (!std::isnan(gc) && traversable_class_[std::size_t(gc)]) ||
+                           (!std::isnan(oc) && traversable_class_[std::size_t(oc)]);
+  if (traversable && e > g + float(config_.merge_tolerance)) m = g;
+}
+
+}  // namespace sylva::grid

@@ -1,0 +1,167 @@
+// Hand-made scenes for the semantic grid (issue 9 acceptance): grass over flat ground is
+// flattened in the merged map, a trunk stays an obstacle, a branch above robot height is removed
+// and one below is kept; plus the min-height / mean-filter ground and log-odds rules.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "sylva/core/classes.hpp"
+#include "sylva/core/point_cloud.hpp"
+#include "sylva/grid/layers.hpp"
+#include "sylva/grid/semantic_grid.hpp"
+
+using namespace sylva;
+using namespace sylva::grid;
+
+namespace {
+
+const Eigen::Vector3d kSensor(0, 0, 1.0);
+
+void add(PointCloud& c, double x, double y, double z, SemanticClass k) {
+  c.xyz.emplace_back(x, y, z);
+  c.label.push_back(id(k));
+}
+
+// Flat ground z = 0 over [-6, 6]^2 sampled every 5 cm, grass tufts over x in [1, 3]
+// (returns spread over 0..0.4 m, 1 in 4 reaching the ground), a trunk at (-3, 0), a branch over
+// y = 3 at height `high`, and one over y = -3 at height `low`.
+PointCloud scene(std::mt19937& rng, double high, double low) {
+  PointCloud c;
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> noise(0, 0.005);
+  for (double x = -6; x <= 6; x += 0.05)
+    for (double y = -6; y <= 6; y += 0.05) {
+      if (std::hypot(x + 3, y) < 0.2) continue;  // inside the trunk
+      const bool grass = x > 1 && x < 3 && std::abs(y) < 1.5;
+      if (grass && u(rng) > 0.25)
+        add(c, x, y, 0.05 + 0.35 * u(rng), SemanticClass::Grass);
+      else
+        add(c, x, y, noise(rng), SemanticClass::Ground);
+    }
+  for (double z = 0; z < 4; z += 0.03)
+    for (double a = 0; a < 2 * M_PI; a += 0.2)
+      add(c, -3 + 0.2 * std::cos(a), 0.2 * std::sin(a), z, SemanticClass::Stem);
+  for (double x = -1; x <= 1; x += 0.02)
+    for (double a = 0; a < 2 * M_PI; a += 0.6) {
+      add(c, x, 3 + 0.04 * std::cos(a), high + 0.04 * std::sin(a), SemanticClass::Canopy);
+      add(c, x, -3 + 0.04 * std::cos(a), low + 0.04 * std::sin(a), SemanticClass::Stem);
+    }
+  return c;
+}
+
+struct Scene {
+  GridConfig config;
+  SemanticGrid grid;
+  explicit Scene(int steps, double high = 1.6, double low = 0.7) : grid(make_config(), 1.1) {
+    std::mt19937 rng(7);
+    for (int k = 0; k < steps; ++k) {
+      grid.integrate(scene(rng, high, low), kSensor);
+      grid.update(Eigen::Vector3d(0, 0, 0));
+    }
+  }
+  static GridConfig make_config() {
+    GridConfig c;
+    c.length = 16.0;
+    return c;
+  }
+  float at(const char* layer, double x, double y) const {
+    const GridMap& m = grid.map();
+    return m.data(m.layer(layer))[m.slot(m.lattice(Eigen::Vector2d(x, y)))];
+  }
+};
+
+}  // namespace
+
+TEST(SemanticGrid, GrassOverFlatGroundIsFlattened) {
+  const Scene r(3);
+  int raised = 0, cells = 0;
+  for (double x = 1.25; x < 2.8; x += 0.1)
+    for (double y = -1.25; y < 1.3; y += 0.1) {
+      ++cells;
+      raised += r.at(layer::kElevation, x, y) > 0.2f;  // the baseline sees the grass tops
+      EXPECT_NEAR(r.at(layer::kMerged, x, y), 0.0, 0.06) << x << " " << y;
+      EXPECT_NEAR(r.at(layer::kGround, x, y), 0.0, 0.06) << x << " " << y;
+      EXPECT_EQ(r.at(layer::kObstacle, x, y), 0.f);
+      EXPECT_LT(r.at(layer::kSlopeMerged, x, y), 20.0 * M_PI / 180.0) << x << " " << y;
+    }
+  EXPECT_GT(raised, cells / 2);
+  // The grass is the obstacle-sector class of these cells; ground and grass are traversable.
+  EXPECT_EQ(r.at(layer::kObstacleClass, 2.0, 0.0), float(id(SemanticClass::Grass)));
+}
+
+TEST(SemanticGrid, TrunkStaysAnObstacle) {
+  const Scene r(3);
+  for (double a = 0; a < 2 * M_PI; a += 0.5) {
+    const double x = -3 + 0.19 * std::cos(a), y = 0.19 * std::sin(a);
+    EXPECT_EQ(r.at(layer::kObstacle, x, y), 1.f) << a;
+    EXPECT_EQ(r.at(layer::kObstacleClass, x, y), float(id(SemanticClass::Stem)));
+    // The merged map keeps the trunk as high as the elevation map has it.
+    EXPECT_EQ(r.at(layer::kMerged, x, y), r.at(layer::kElevation, x, y));
+    EXPECT_GT(r.at(layer::kMerged, x, y), 1.0f);
+  }
+  EXPECT_EQ(r.at(layer::kObstacle, -2.0, 0.0), 0.f);  // bare ground next to it
+}
+
+TEST(SemanticGrid, BranchAboveRobotHeightRemovedBelowKept) {
+  const Scene r(3, /*high=*/1.6, /*low=*/0.7);
+  for (double x = -0.9; x <= 0.9; x += 0.3) {
+    // Above the robot (1.1 m): sky, the elevation map shows it, the merged map does not.
+    EXPECT_EQ(r.at(layer::kSky, x, 3.0), 1.f) << x;
+    EXPECT_EQ(r.at(layer::kObstacle, x, 3.0), 0.f) << x;
+    EXPECT_GT(r.at(layer::kElevation, x, 3.0), 1.4f) << x;
+    EXPECT_NEAR(r.at(layer::kMerged, x, 3.0), 0.0, 0.06) << x;
+    // Below the robot: an obstacle, kept.
+    EXPECT_EQ(r.at(layer::kObstacle, x, -3.0), 1.f) << x;
+    EXPECT_GT(r.at(layer::kMerged, x, -3.0), 0.6f) << x;
+  }
+}
+
+TEST(SemanticGrid, UnobservedCellsStayUnknownAndObstaclesClearOverTime) {
+  SemanticGrid grid(Scene::make_config(), 1.1);
+  const GridMap& m = grid.map();
+  auto at = [&](const char* l, double x, double y) { return m.data(m.layer(l))[m.slot(m.lattice({x, y}))]; };
+  PointCloud c;
+  for (double x = 0; x < 1; x += 0.05)
+    for (double y = 0; y < 1; y += 0.05) add(c, x, y, 0.0, SemanticClass::Ground);
+  PointCloud person = c;
+  for (double z = 0.2; z < 1.0; z += 0.05) add(person, 0.52, 0.52, z, SemanticClass::Dynamic);
+  grid.integrate(person, kSensor);
+  grid.update({0, 0, 0});
+  EXPECT_TRUE(std::isnan(at(layer::kGround, 5.0, 5.0)));
+  EXPECT_TRUE(std::isnan(at(layer::kElevation, 5.0, 5.0)));
+  EXPECT_EQ(at(layer::kObstacle, 0.52, 0.52), 1.f);
+  // The person walks away: p_miss clears the cell within a few scans.
+  for (int k = 0; k < 3; ++k) {
+    grid.integrate(c, kSensor);
+    grid.update({0, 0, 0});
+  }
+  EXPECT_EQ(at(layer::kObstacle, 0.52, 0.52), 0.f);
+}
+
+TEST(Layers, ClassLogOddsArgmaxAndSectors) {
+  std::vector<float> a(1, 0.f), b(1, 0.f);
+  float* L[2] = {a.data(), b.data()};
+  const float n1[2] = {3, 1};  // p = 0.75, 0.25
+  accumulate_class_log_odds(L, 0, n1, 2, 0.02, 40);
+  EXPECT_NEAR(a[0], std::log(3.0), 1e-5);
+  EXPECT_NEAR(b[0], -std::log(3.0), 1e-5);
+  const float n2[2] = {0, 5};  // p clamped to 0.02 / 0.98
+  accumulate_class_log_odds(L, 0, n2, 2, 0.02, 40);
+  EXPECT_EQ(argmax_class(L, 0, 2), 1);
+  EXPECT_EQ(sector_of(0.05, 0.1, 1.1, 3.0), Sector::Ground);
+  EXPECT_EQ(sector_of(0.5, 0.1, 1.1, 3.0), Sector::Obstacle);
+  EXPECT_EQ(sector_of(1.5, 0.1, 1.1, 3.0), Sector::Sky);
+  EXPECT_EQ(sector_of(3.5, 0.1, 1.1, 3.0), Sector::Above);
+}
+
+TEST(Layers, CircularMeanFilterIgnoresUnknownCells) {
+  GridMap m(0.1, 20);
+  const int src = m.add_layer("src", NAN), dst = m.add_layer("dst", NAN);
+  m.data(src)[m.slot(10, 10)] = 1.f;
+  m.data(src)[m.slot(12, 10)] = 3.f;   // within 0.25 m
+  m.data(src)[m.slot(13, 10)] = 100.f;  // 0.3 m: outside
+  circular_mean_filter(m, src, dst, 0.25);
+  EXPECT_FLOAT_EQ(m.data(dst)[m.slot(10, 10)], 2.f);
+  EXPECT_TRUE(std::isnan(m.data(dst)[m.slot(11, 10)]));  // unobserved stays unknown
+}
