@@ -148,6 +148,7 @@ int main(int argc, char** argv) {
         sum.ms_rays += st.ms_rays / double(scans.size()), sum.ms_merge += st.ms_merge / double(scans.size());
         sum.ms_hits += st.ms_hits / double(scans.size()), sum.ms_apply += st.ms_apply / double(scans.size());
         sum.free_voxels += st.free_voxels / scans.size(), sum.hit_voxels += st.hit_voxels / scans.size();
+        sum.ray_steps += st.ray_steps / scans.size();
       }
       cpu = (cpu_ms() - c0) / double(scans.size());
       return map;
@@ -160,9 +161,10 @@ int main(int argc, char** argv) {
     const int used_threads = threads > 0 ? threads : tbb::this_task_arena::max_concurrency();
 
     for (const auto* st : {&st_all, &st_one})
-      std::printf("  phases (%s): rays %.1f, merge %.1f, hits %.1f, apply %.1f ms; %zu free + %zu hit voxels/scan\n",
+      std::printf("  phases (%s): rays %.1f, merge %.1f, hits %.1f, apply %.1f ms; %zu free + %zu hit voxels/scan, "
+                  "%zu ray steps/scan (%.2f ns/step)\n",
                   st == &st_one ? "1 thread" : "all threads", st->ms_rays, st->ms_merge, st->ms_hits, st->ms_apply,
-                  st->free_voxels, st->hit_voxels);
+                  st->free_voxels, st->hit_voxels, st->ray_steps, st->ms_rays * 1e6 / double(std::max<std::size_t>(1, st->ray_steps)));
     std::printf("  per scan (all threads):");
     for (double x : ms_all) std::printf(" %.1f", x);
     std::printf("\n");
@@ -177,6 +179,7 @@ int main(int argc, char** argv) {
     tree.setClampingThresMin(config.clamp_min);
     tree.setClampingThresMax(config.clamp_max);
     std::vector<double> ms_octo;
+    const double octo_c0 = cpu_ms();
     for (const auto& w : scans) {
       octomap::Pointcloud pc;
       pc.reserve(w.points.size());
@@ -186,12 +189,16 @@ int main(int argc, char** argv) {
       tree.insertPointCloud(pc, origin, config.max_range, false, false);
       ms_octo.push_back(ms_since(t0));
     }
+    const double octo_cpu = (cpu_ms() - octo_c0) / double(scans.size());
 
     const Agreement a = compare(map, tree);
     const double sylva_ms = mean(ms_all), octo_ms = mean(ms_octo);
     std::printf("sylva  %d thread(s): %.1f ms/scan wall (max %.1f), %.1f ms CPU; 1 thread: %.1f ms/scan wall, %.1f ms CPU\n",
                 used_threads, sylva_ms, *std::max_element(ms_all.begin(), ms_all.end()), cpu_all, mean(ms_one), cpu_one);
-    std::printf("octomap insertPointCloud (1 thread): %.1f ms/scan\n", octo_ms);
+    std::printf("octomap insertPointCloud (1 thread): %.1f ms/scan wall, %.1f ms CPU\n", octo_ms, octo_cpu);
+    // On a shared machine wall times depend on the other load; CPU time is the work done.
+    std::printf("cpu-time ratio octomap / sylva: %.1f (all threads), %.1f (1 thread)\n", octo_cpu / cpu_all,
+                octo_cpu / cpu_one);
     std::printf("memory: sylva %.1f MB (%zu voxels known, %zu occupied), octomap %.1f MB (%zu leaf nodes)\n",
                 map.memory_mb(), map.num_known(), map.num_occupied(), double(tree.memoryUsage()) / (1024.0 * 1024.0),
                 tree.getNumLeafNodes());

@@ -87,12 +87,12 @@ inline int voxel_key(double c, double inv_resolution) { return int(std::floor(in
 // arithmetic is OctoMap's computeRayKeys (Amanatides & Woo with a float direction, double step
 // times, the same tie-breaking and the same stop when rounding steps past the end's voxel), so
 // that both maps carve the same voxels (D4.4 §4.2). The state stays in registers, and the block
-// changes only when a step leaves the 8^3 block.
-inline void cast_ray(BlockMarks& m, const float o[3], const float e[3], const int ko[3], double resolution,
+// changes only when a step leaves the 8^3 block. Returns the number of voxels visited.
+inline int cast_ray(BlockMarks& m, const float o[3], const float e[3], const int ko[3], double resolution,
                      double inv_resolution) {
   const int ke[3] = {voxel_key(e[0], inv_resolution), voxel_key(e[1], inv_resolution),
                      voxel_key(e[2], inv_resolution)};
-  if (ke[0] == ko[0] && ke[1] == ko[1] && ke[2] == ko[2]) return;
+  if (ke[0] == ko[0] && ke[1] == ko[1] && ke[2] == ko[2]) return 0;
   float d[3] = {e[0] - o[0], e[1] - o[1], e[2] - o[2]};
   const double length = double(float(std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]))));
   for (float& x : d) x /= float(length);
@@ -127,7 +127,9 @@ inline void cast_ray(BlockMarks& m, const float o[3], const float e[3], const in
   int bit = (ly << 3) | lz;
   const int sx = step[0], sy = step[1], sz = step[2];
   bool origin = true;
+  int steps = 0;
   for (;;) {
+    ++steps;
     // The axis through which the ray leaves the current voxel, with OctoMap's tie-breaking,
     // selected without branches (the axis sequence of a ray defeats branch prediction); a voxel
     // the ray leaves beyond the segment's length is past the end: stop (rounding only).
@@ -162,6 +164,7 @@ inline void cast_ray(BlockMarks& m, const float o[3], const float e[3], const in
     word = &blk->free[lx];
   }
   *word |= bits;
+  return steps;  // voxels visited
 }
 
 }  // namespace sylva::map::detail

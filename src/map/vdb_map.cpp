@@ -188,6 +188,7 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
   // 1. Free space: rays in parallel, each thread into its own blocks.
   const std::uint64_t scan = ++s.scan;
   s.hits.resize(n);
+  std::atomic<std::size_t> steps{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const auto& r) {
     Scratch::Local& local = s.locals.local();
     if (local.scan != scan) {
@@ -195,8 +196,9 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
       local.scan = scan;
     }
     detail::BlockMarks& m = local.marks;
+    std::size_t local_steps = 0;
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      detail::cast_ray(m, o, s.ends[i].data(), ko, res, inv);
+      local_steps += std::size_t(detail::cast_ray(m, o, s.ends[i].data(), ko, res, inv));
       s.hits[i] = ~std::uint64_t(0);
       if (!s.is_hit[i]) continue;
       const int x = detail::voxel_key(s.ends[i][0], inv) - base.x(),
@@ -206,7 +208,9 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
       const std::uint64_t off = std::uint64_t(((x & 7) << 6) | ((y & 7) << 3) | (z & 7));
       s.hits[i] = (((b << 9) | off) << 24) | i;
     }
+    steps += local_steps;
   });
+  stats.ray_steps = steps.load();
   stats.ms_rays = ms_since(t);
   // 2. Merge: OR the other threads' blocks into one (order-independent).
   detail::BlockMarks* master = nullptr;

@@ -26,6 +26,7 @@ struct IntegrationStats {
   std::size_t hit_voxels = 0;   // voxels updated as occupied
   std::size_t free_voxels = 0;  // voxels updated as free (a hit in the same scan wins)
   std::size_t new_leaves = 0;   // 8^3 leaf nodes created
+  std::size_t ray_steps = 0;    // voxels visited by the rays (before de-duplication)
   // Wall time of the phases, ms: ray casting into the blocks, merging the threads' blocks,
   // hit voxels (sort, eq. 19 means), applying the updates to the grids.
   double ms_rays = 0.0, ms_merge = 0.0, ms_hits = 0.0, ms_apply = 0.0;
