@@ -14,8 +14,9 @@ constexpr double kDeg = M_PI / 180.0;
 
 struct Candidate {
   std::uint32_t point;
-  std::int32_t u, v;
-  float range;  // from the camera centre, m
+  std::int32_t u, v;  // pixel
+  float uf, vf;       // sub-pixel projection
+  float range;        // from the camera centre, m
 };
 
 // tan of the half field of view: the configured angle, else what the image covers (the wider
@@ -44,9 +45,10 @@ std::vector<Candidate> candidates(const PointCloud& scan, const CameraView& view
     if (r2 > max_r2) continue;
     const auto uv = project(cam, p);
     if (!uv) continue;
-    const double uf = std::round(uv->x()), vf = std::round(uv->y());
+    const double uf = std::floor(uv->x() + 0.5), vf = std::floor(uv->y() + 0.5);  // pixel u covers [u - 0.5, u + 0.5)
     if (!(uf >= 0.0 && uf < cam.width && vf >= 0.0 && vf < cam.height)) continue;
-    out.push_back({std::uint32_t(i), std::int32_t(uf), std::int32_t(vf), float(std::sqrt(r2))});
+    out.push_back({std::uint32_t(i), std::int32_t(uf), std::int32_t(vf), float(uv->x()), float(uv->y()),
+                   float(std::sqrt(r2))});
   }
   return out;
 }
@@ -81,6 +83,22 @@ std::vector<bool> visible(const std::vector<Candidate>& cs, const CameraModel& c
   return vis;
 }
 
+// The class under the beam's footprint (a disc of radius rho px around the projection): the
+// pixel's class when every pixel the disc touches has it, else 0 (a return that straddles a
+// class border, e.g. a grass blade or a stem edge, has no single class).
+std::uint8_t footprint_class(const Segmentation& seg, const Candidate& c, double rho) {
+  const std::uint8_t label = seg.label_at(c.u, c.v);
+  if (rho <= 0.0) return label;
+  const int u0 = std::max(0, int(std::floor(c.uf - rho + 0.5))), u1 = std::min(seg.width - 1, int(std::floor(c.uf + rho + 0.5)));
+  const int v0 = std::max(0, int(std::floor(c.vf - rho + 0.5))), v1 = std::min(seg.height - 1, int(std::floor(c.vf + rho + 0.5)));
+  for (int v = v0; v <= v1; ++v)
+    for (int u = u0; u <= u1; ++u) {
+      const double dx = std::max(std::abs(c.uf - u) - 0.5, 0.0), dy = std::max(std::abs(c.vf - v) - 0.5, 0.0);
+      if (dx * dx + dy * dy <= rho * rho && seg.label_at(u, v) != label) return 0;
+    }
+  return label;
+}
+
 }  // namespace
 
 PointCloud fuse(const PointCloud& scan, std::span<const CameraView> cameras, const FusionConfig& cfg,
@@ -101,11 +119,12 @@ PointCloud fuse(const PointCloud& scan, std::span<const CameraView> cameras, con
                   ", the camera " + std::to_string(view.camera.width) + "x" + std::to_string(view.camera.height));
     const std::vector<Candidate> cs = candidates(scan, view, cfg);
     const std::vector<bool> vis = visible(cs, view.camera, cfg);
+    const double rho = view.camera.fx * std::tan(0.5 * cfg.footprint_deg * kDeg);
     for (std::size_t k = 0; k < cs.size(); ++k) {
       const std::uint32_t i = cs[k].point;
       seen[i] = std::max<std::uint8_t>(seen[i], vis[k] ? 2 : 1);
       if (!vis[k]) continue;
-      const std::uint8_t label = seg.label_at(cs[k].u, cs[k].v);
+      const std::uint8_t label = footprint_class(seg, cs[k], rho);
       const float c = seg.confidence_at(cs[k].u, cs[k].v);
       if (label == id(SemanticClass::Unknown) || label >= kNumClasses || (cfg.reject_sky && label == id(SemanticClass::Sky)) ||
           c < cfg.min_confidence || c <= conf[i])

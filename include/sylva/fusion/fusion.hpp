@@ -45,6 +45,9 @@ struct FusionConfig {
   double max_range = 100.0;          // m from the camera
   double min_confidence = 0.5;       // §IV-A: points with low semantic confidence are rejected
   bool reject_sky = true;            // a LiDAR return cannot be sky: such points are misprojections
+  // The beam footprint (full divergence angle; OS1: 0.18 deg FWHM) must see one class: a return
+  // whose footprint straddles a class border takes no class. 0: the pixel under the point only.
+  double footprint_deg = 0.18;
   // Occlusion: every projected point covers a rectangle of the image (its share of the scan
   // pattern); a point farther than the nearest cover of its pixel by more than the tolerance is
   // hidden from the camera (behind a trunk) and takes no class. Defaults: an OS1-64 / OS1-128
@@ -58,7 +61,7 @@ struct FusionConfig {
   void visit(V& v) {
     v("half_fov_horizontal_deg", half_fov_horizontal_deg); v("half_fov_vertical_deg", half_fov_vertical_deg);
     v("min_depth", min_depth); v("max_range", max_range); v("min_confidence", min_confidence);
-    v("reject_sky", reject_sky); v("occlusion", occlusion); v("cover_horizontal_deg", cover_horizontal_deg);
+    v("reject_sky", reject_sky); v("footprint_deg", footprint_deg); v("occlusion", occlusion); v("cover_horizontal_deg", cover_horizontal_deg);
     v("cover_vertical_deg", cover_vertical_deg); v("occlusion_tolerance_m", occlusion_tolerance_m);
     v("occlusion_tolerance_rel", occlusion_tolerance_rel);
   }
