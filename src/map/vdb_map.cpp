@@ -22,24 +22,6 @@
 
 namespace sylva::map {
 
-struct VdbMap::Scratch {
-  struct Local {
-    detail::BlockMarks marks;
-    std::uint64_t scan = ~std::uint64_t(0);
-  };
-  tbb::enumerable_thread_specific<Local> locals;
-  std::uint64_t scan = 0;
-  std::vector<std::array<float, 3>> ends;
-  std::vector<std::uint8_t> is_hit;
-  std::vector<std::uint64_t> hits;      // (block << 9 | leaf offset) << 24 | point index, sorted
-  std::vector<std::uint16_t> hit_offset;  // per distinct hit voxel
-  std::vector<float> hit_logit;           // eq. (19) mean, NaN without scores
-  std::vector<detail::BlockHits> block_hits;  // per block of the merged marks
-  std::vector<std::uint32_t> order;     // blocks in spatial order
-  std::vector<OccLeaf*> new_occ;
-  std::vector<TravLeaf*> new_trav;
-};
-
 namespace {
 
 double ms_since(std::chrono::steady_clock::time_point& t) {
@@ -125,27 +107,64 @@ Eigen::Vector3d VdbMap::center(const Eigen::Vector3i& k) const {
   return (k.cast<double>() + Eigen::Vector3d::Constant(0.5)) * config_.voxel_size;
 }
 
-IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin,
-                                   const std::vector<float>& logits) {
+namespace {
+
+// One scan's geometry: the sensor origin in float (OctoMap's point3d), its voxel key, and the
+// scratch blocks' box (relative keys start at `base`, a multiple of 8).
+struct ScanFrame {
+  float o[3];
+  int ko[3];
+  double res, inv;
+  Eigen::Vector3i base, blocks;
+};
+
+// Ray ends (a long ray's end at max_range along it, OctoMap's computeUpdate arithmetic), hit
+// flags and the bounding box of the blocks. Returns the number of rays.
+std::size_t prepare_rays(const std::vector<Eigen::Vector3d>& points, const MapConfig& config, ScanFrame& f,
+                         VdbMap::Scratch& s);
+// Free space: rays in parallel, each thread into its own blocks; the hit code of every point.
+std::size_t cast_rays(const ScanFrame& f, std::uint64_t scan, VdbMap::Scratch& s);
+// OR of the threads' blocks (order-independent): the blocks of the first thread that worked.
+detail::BlockMarks& merge_marks(const ScanFrame& f, std::uint64_t scan, VdbMap::Scratch& s);
+// Distinct hit voxels, sorted by voxel then point so that eq. (19) sums in a fixed order.
+void collect_hits(const std::vector<float>& logits, detail::BlockMarks& master, VdbMap::Scratch& s);
+
+}  // namespace
+
+struct VdbMap::Scratch {
+  struct Local {
+    detail::BlockMarks marks;
+    std::uint64_t scan = ~std::uint64_t(0);
+  };
+  tbb::enumerable_thread_specific<Local> locals;
+  std::uint64_t scan = 0;
+  std::vector<std::array<float, 3>> ends;
+  std::vector<std::uint8_t> is_hit;
+  std::vector<std::uint64_t> hits;      // (block << 9 | leaf offset) << 24 | point index, sorted
+  std::vector<std::uint16_t> hit_offset;  // per distinct hit voxel
+  std::vector<float> hit_logit;           // eq. (19) mean, NaN without scores
+  std::vector<detail::BlockHits> block_hits;  // per block of the merged marks
+  std::vector<std::uint32_t> order;     // blocks in spatial order
+  std::vector<OccLeaf*> new_occ;
+  std::vector<TravLeaf*> new_trav;
+};
+
+namespace {
+
+std::size_t prepare_rays(const std::vector<Eigen::Vector3d>& points, const MapConfig& config, ScanFrame& f,
+                         VdbMap::Scratch& s) {
   const std::size_t n = points.size();
-  if (!logits.empty() && logits.size() != n) throw Error("one traversability logit per point expected", "integrate");
-  if (n >= (std::size_t(1) << 24)) throw Error("a scan holds at most 16.7M points", "integrate");
-  Scratch& s = *scratch_;
-  IntegrationStats stats;
-  auto t = std::chrono::steady_clock::now();
-  const double res = config_.voxel_size, inv = 1.0 / res;
-  // Points and origin in float, the end of a long ray at max_range: OctoMap's computeUpdate.
-  const float o[3] = {float(origin.x()), float(origin.y()), float(origin.z())};
-  const int ko[3] = {detail::voxel_key(o[0], inv), detail::voxel_key(o[1], inv), detail::voxel_key(o[2], inv)};
+  const float* o = f.o;
   s.ends.resize(n);
   s.is_hit.resize(n);
-  const float max_range_f = float(config_.max_range);
+  const float max_range_f = float(config.max_range);
   struct Box {
     Eigen::Vector3i lo, hi;
     std::size_t rays = 0;
   };
+  const Eigen::Vector3i k0(f.ko[0], f.ko[1], f.ko[2]);
   const Box box = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, n, 2048), Box{{ko[0], ko[1], ko[2]}, {ko[0], ko[1], ko[2]}, 0},
+      tbb::blocked_range<std::size_t>(0, n, 2048), Box{k0, k0, 0},
       [&](const auto& r, Box b) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           const float p[3] = {float(points[i].x()), float(points[i].y()), float(points[i].z())};
@@ -153,12 +172,12 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
           const double range = std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
           auto& e = s.ends[i];
           s.is_hit[i] = 0;
-          if (!std::isfinite(range) || range < config_.min_range) {
+          if (!std::isfinite(range) || range < config.min_range) {
             e = {o[0], o[1], o[2]};  // no ray, no hit
             continue;
           }
           ++b.rays;
-          if (range <= config_.max_range) {
+          if (range <= config.max_range) {
             e = {p[0], p[1], p[2]};
             s.is_hit[i] = 1;
           } else {
@@ -166,78 +185,79 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
             for (int a = 0; a < 3; ++a) e[a] = o[a] + d[a] * max_range_f;
           }
           for (int a = 0; a < 3; ++a) {
-            const int k = detail::voxel_key(e[a], inv);
+            const int k = detail::voxel_key(e[a], f.inv);
             b.lo[a] = std::min(b.lo[a], k);
             b.hi[a] = std::max(b.hi[a], k);
           }
         }
         return b;
       },
-      [](Box a, const Box& b) {
-        return Box{a.lo.cwiseMin(b.lo), a.hi.cwiseMax(b.hi), a.rays + b.rays};
-      });
-  const Eigen::Vector3i lo = box.lo, hi = box.hi;
-  stats.points = box.rays;
-  // Blocks over the bounding box, one block of margin for rounding at the ends.
-  const Eigen::Vector3i base(floor8(lo.x()) - 8, floor8(lo.y()) - 8, floor8(lo.z()) - 8);
-  const Eigen::Vector3i blocks((floor8(hi.x()) - base.x()) / 8 + 2, (floor8(hi.y()) - base.y()) / 8 + 2,
-                               (floor8(hi.z()) - base.z()) / 8 + 2);
-  if (double(blocks.x()) * blocks.y() * blocks.z() > double(1u << 31))
+      [](Box a, const Box& b) { return Box{a.lo.cwiseMin(b.lo), a.hi.cwiseMax(b.hi), a.rays + b.rays}; });
+  // One block of margin for rounding at the ends.
+  f.base = Eigen::Vector3i(floor8(box.lo.x()) - 8, floor8(box.lo.y()) - 8, floor8(box.lo.z()) - 8);
+  f.blocks = Eigen::Vector3i((floor8(box.hi.x()) - f.base.x()) / 8 + 2, (floor8(box.hi.y()) - f.base.y()) / 8 + 2,
+                             (floor8(box.hi.z()) - f.base.z()) / 8 + 2);
+  if (double(f.blocks.x()) * f.blocks.y() * f.blocks.z() > double(1u << 31))
     throw Error("scan extent too large for the map's scratch blocks (lower max_range)", "integrate");
+  return box.rays;
+}
 
-  // 1. Free space: rays in parallel, each thread into its own blocks.
-  const std::uint64_t scan = ++s.scan;
+std::size_t cast_rays(const ScanFrame& f, std::uint64_t scan, VdbMap::Scratch& s) {
+  const std::size_t n = s.ends.size();
   s.hits.resize(n);
   std::atomic<std::size_t> steps{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 512), [&](const auto& r) {
-    Scratch::Local& local = s.locals.local();
+    VdbMap::Scratch::Local& local = s.locals.local();
     if (local.scan != scan) {
-      local.marks.reset(base, blocks);
+      local.marks.reset(f.base, f.blocks);
       local.scan = scan;
     }
     detail::BlockMarks& m = local.marks;
     std::size_t local_steps = 0;
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      local_steps += std::size_t(detail::cast_ray(m, o, s.ends[i].data(), ko, res, inv));
+      local_steps += std::size_t(detail::cast_ray(m, f.o, s.ends[i].data(), f.ko, f.res, f.inv));
       s.hits[i] = ~std::uint64_t(0);
       if (!s.is_hit[i]) continue;
-      const int x = detail::voxel_key(s.ends[i][0], inv) - base.x(),
-                y = detail::voxel_key(s.ends[i][1], inv) - base.y(),
-                z = detail::voxel_key(s.ends[i][2], inv) - base.z();
+      const int x = detail::voxel_key(s.ends[i][0], f.inv) - f.base.x(),
+                y = detail::voxel_key(s.ends[i][1], f.inv) - f.base.y(),
+                z = detail::voxel_key(s.ends[i][2], f.inv) - f.base.z();
       const std::uint64_t b = m.block_index(x, y, z);
       const std::uint64_t off = std::uint64_t(((x & 7) << 6) | ((y & 7) << 3) | (z & 7));
       s.hits[i] = (((b << 9) | off) << 24) | i;
     }
     steps += local_steps;
   });
-  stats.ray_steps = steps.load();
-  stats.ms_rays = ms_since(t);
-  // 2. Merge: OR the other threads' blocks into one (order-independent).
+  return steps.load();
+}
+
+detail::BlockMarks& merge_marks(const ScanFrame& f, std::uint64_t scan, VdbMap::Scratch& s) {
   detail::BlockMarks* master = nullptr;
-  for (Scratch::Local& local : s.locals) {
+  for (VdbMap::Scratch::Local& local : s.locals) {
     if (local.scan != scan) continue;
     if (!master) {
       master = &local.marks;
       continue;
     }
-    auto& blocks_other = local.marks.blocks();
+    auto& other = local.marks.blocks();
     const auto& ids = local.marks.ids();
-    for (std::size_t j = 0; j < blocks_other.size(); ++j) {
+    for (std::size_t j = 0; j < other.size(); ++j) {
       detail::Block& dst = master->block(ids[j]);
-      for (int w = 0; w < 8; ++w) dst.free[w] |= blocks_other[j].free[w];
+      for (int w = 0; w < 8; ++w) dst.free[w] |= other[j].free[w];
     }
   }
-  if (!master) {  // no points at all: nothing to carve, but hits may exist below
-    Scratch::Local& local = s.locals.local();
-    local.marks.reset(base, blocks);
+  if (!master) {  // an empty scan
+    VdbMap::Scratch::Local& local = s.locals.local();
+    local.marks.reset(f.base, f.blocks);
     local.scan = scan;
     master = &local.marks;
   }
-  stats.ms_merge = ms_since(t);
-  // 3. Hits: sorted by voxel, then point index, so eq. (19) sums in a fixed order.
+  return *master;
+}
+
+void collect_hits(const std::vector<float>& logits, detail::BlockMarks& master, VdbMap::Scratch& s) {
   tbb::parallel_sort(s.hits.begin(), s.hits.end());
   while (!s.hits.empty() && s.hits.back() == ~std::uint64_t(0)) s.hits.pop_back();
-  s.block_hits.assign(master->blocks().size(), detail::BlockHits{});
+  s.block_hits.assign(master.blocks().size(), detail::BlockHits{});
   s.hit_offset.clear();
   s.hit_logit.clear();
   for (std::size_t a = 0; a < s.hits.size();) {
@@ -249,8 +269,8 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
       if (std::isfinite(l)) sum += l, ++count;
     }
     const auto u = std::uint32_t(s.hit_offset.size());
-    const std::uint32_t j = master->index(std::uint32_t(voxel >> 9));
-    if (j >= s.block_hits.size()) s.block_hits.resize(std::max<std::size_t>(j + 1, master->blocks().size()));
+    const std::uint32_t j = master.index(std::uint32_t(voxel >> 9));  // a block no ray crossed is added
+    if (j >= s.block_hits.size()) s.block_hits.resize(std::size_t(j) + 1);
     detail::BlockHits& blk = s.block_hits[j];
     if (blk.end == 0) blk.begin = u;
     blk.end = u + 1;
@@ -260,15 +280,37 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
     s.hit_logit.push_back(count ? float(sum / double(count)) : NAN);  // D4.4 eq. (19)
     a = b;
   }
-  s.block_hits.resize(master->blocks().size());
+  s.block_hits.resize(master.blocks().size());
+}
+
+}  // namespace
+
+IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin,
+                                   const std::vector<float>& logits) {
+  const std::size_t n = points.size();
+  if (!logits.empty() && logits.size() != n) throw Error("one traversability logit per point expected", "integrate");
+  if (n >= (std::size_t(1) << 24)) throw Error("a scan holds at most 16.7M points", "integrate");
+  Scratch& s = *scratch_;
+  IntegrationStats stats;
+  auto t = std::chrono::steady_clock::now();
+  ScanFrame f;
+  f.res = config_.voxel_size;
+  f.inv = 1.0 / f.res;
+  for (int a = 0; a < 3; ++a) f.o[a] = float(origin[a]), f.ko[a] = detail::voxel_key(f.o[a], f.inv);
+  stats.points = prepare_rays(points, config_, f, s);
+  const std::uint64_t scan = ++s.scan;
+  stats.ray_steps = cast_rays(f, scan, s);
+  stats.ms_rays = ms_since(t);
+  detail::BlockMarks& master = merge_marks(f, scan, s);
+  stats.ms_merge = ms_since(t);
+  collect_hits(logits, master, s);
   stats.hit_voxels = s.hit_offset.size();
   stats.ms_hits = ms_since(t);
-
-  // 4. Apply: one update per marked voxel, hit beats miss; leaves found in parallel, new ones
+  // Apply: one update per marked voxel, hit beats miss; leaves found in parallel, new ones
   // linked into the trees afterwards (tree structure is only read in the parallel part).
-  auto& blks = master->blocks();
-  const auto& ids = master->ids();
-  master->spatial_order(s.order);
+  auto& blks = master.blocks();
+  const auto& ids = master.ids();
+  master.spatial_order(s.order);
   s.new_occ.assign(blks.size(), nullptr);
   s.new_trav.assign(blks.size(), nullptr);
   OccTree& occ = grids_->occupancy->tree();
@@ -284,7 +326,7 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
       const std::uint32_t j = s.order[jj];
       const detail::Block& blk = blks[j];
       const detail::BlockHits& bh = s.block_hits[j];
-      const Eigen::Vector3i c = base + master->block_origin(ids[j]);
+      const Eigen::Vector3i c = f.base + master.block_origin(ids[j]);
       const openvdb::Coord coord(c.x(), c.y(), c.z());
       OccLeaf* leaf = occ_acc.probeLeaf(coord);
       if (!leaf) leaf = s.new_occ[j] = new OccLeaf(coord, 0, false);

@@ -89,14 +89,14 @@ class VdbMap {
   std::int16_t clamp_min_fixed() const { return lo_; }
   std::int16_t clamp_max_fixed() const { return hi_; }
 
-  struct Grids;  // the OpenVDB grids (src/map/grids.hpp)
+  struct Grids;    // the OpenVDB grids (src/map/grids.hpp)
+  struct Scratch;  // per-thread ray blocks kept between scans (src/map/vdb_map.cpp)
 
  private:
   MapConfig config_;
   std::int16_t hit_ = 0, miss_ = 0, lo_ = 0, hi_ = 0;
   std::unique_ptr<Grids> grids_;
-  struct Scratch;
-  std::unique_ptr<Scratch> scratch_;  // per-thread blocks kept between scans
+  std::unique_ptr<Scratch> scratch_;
 };
 
 // The D4.4 §1 "traversability classified point cloud": voxel centres with extras p_occ, p_trav
