@@ -58,6 +58,7 @@ file(GLOB SYLVA_FUSION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fusio
 foreach(t ${SYLVA_FUSION_TESTS})
   get_filename_component(name ${t} NAME_WE)
   sylva_add_test(${name} ${t} sylva_fusion sylva_sim sylva_io opencv_core opencv_calib3d opencv_dnn)
+  target_compile_definitions(${name} PRIVATE SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 file(GLOB SYLVA_ROS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_*.cpp)
 foreach(t ${SYLVA_ROS_TESTS})
