@@ -12,6 +12,7 @@
 
 #include "sylva/core/allocator.hpp"
 #include "sylva/core/error.hpp"
+#include "fuse_command.hpp"
 #include "map_command.hpp"
 #include "odometry_command.hpp"
 #include "sylva/eval/trajectory_metrics.hpp"
@@ -200,6 +201,32 @@ int main(int argc, char** argv) {
   map->add_option("--config", mp.config, "YAML file overriding the map defaults (voxel_size, max_range, ...)");
   map->add_option("--frames", mp.frames, "Map only the first N scans")->check(CLI::NonNegativeNumber);
 
+  sylva::app::FuseArgs fu;
+  CLI::App* fuse = app.add_subcommand(
+      "fuse", "Image-LiDAR semantic fusion (Overcoming Nature §IV-A): fused.ply + overlay.png + report.json");
+  fuse->add_option("INPUT", fu.input, "Scan (.ply .pcd .las KITTI .bin), or a sylva sequence (every camera frame)")->required();
+  fuse->add_option("--out", fu.out, "Output directory")->required();
+  fuse->add_option("--image", fu.image, "Camera image (PNG, JPEG, ...)");
+  fuse->add_option("--segmentation", fu.segmentation, "Back end: files (class image from any model), ground-truth "
+                   "(a sylva class image), opencv-dnn (--model); a sequence defaults to ground-truth")
+      ->check(CLI::IsMember({"files", "ground-truth", "opencv-dnn"}))
+      ->capture_default_str();
+  fuse->add_option("--labels", fu.labels, "Class image, 8-bit (files: model ids mapped by --class-map; ground-truth: sylva ids)");
+  fuse->add_option("--confidence", fu.confidence, "Confidence image, 8-bit, 255 = 1.0 (files; default 1.0)");
+  fuse->add_option("--class-map", fu.class_map, "YAML 'to_sylva: {model id: sylva id}', e.g. data/classes/rellis3d.yaml");
+  fuse->add_option("--model", fu.model, "opencv-dnn: model file (.onnx .t7 .caffemodel .pb .weights)");
+  fuse->add_option("--model-config", fu.model_config, "opencv-dnn: model config (.prototxt .pbtxt .cfg) where needed");
+  fuse->add_option("--input-size", fu.input_size, "opencv-dnn: fixed inference resolution WxH (§V-B)")->capture_default_str();
+  fuse->add_option("--intrinsics", fu.intrinsics, "Camera: text 'fx fy cx cy' (RELLIS camera_info.txt) or YAML fx fy cx cy [width height distortion]");
+  fuse->add_option("--distortion", fu.distortion, "Plumb-bob k1,k2,p1,p2,k3 (overrides the intrinsics file)");
+  fuse->add_option("--extrinsic", fu.extrinsic, "T_camera_lidar: YAML q {w x y z} + t {x y z} (RELLIS transforms.yaml) or T: [x y z qx qy qz qw]");
+  fuse->add_flag("--invert-extrinsic", fu.invert_extrinsic, "The file holds T_lidar_camera (RELLIS-3D: use the inverse)");
+  fuse->add_option("--config", fu.config, "YAML overriding the fusion defaults (min_confidence, occlusion, footprint_deg, ...)");
+  fuse->add_option("--overlay-colour", fu.overlay_colour, "Overlay points coloured by fused class or by range")
+      ->check(CLI::IsMember({"class", "range"}))
+      ->capture_default_str();
+  fuse->add_option("--frames", fu.frames, "Sequence: only the first N camera frames")->check(CLI::NonNegativeNumber);
+
   EvalArgs ev;
   CLI::App* eval = app.add_subcommand("eval", "Metrics against ground truth");
   eval->require_subcommand(1);
@@ -236,6 +263,10 @@ int main(int argc, char** argv) {
     if (*info) return run_info(info_input, info_labels, info_meta, info_json);
     if (*convert) return run_convert(conv);
     if (*eval_traj) return run_eval_trajectory(ev);
+    if (*fuse) {
+      fu.progress = !quiet && (progress || isatty(2));
+      return sylva::app::run_fuse(fu);
+    }
     if (*map) {
       mp.progress = !quiet && (progress || isatty(2));
       return sylva::app::run_map(mp);

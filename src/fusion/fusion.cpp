@@ -38,6 +38,7 @@ std::vector<Candidate> candidates(const PointCloud& scan, const CameraView& view
   std::vector<Candidate> out;
   out.reserve(scan.size() / 3);
   for (std::size_t i = 0; i < scan.size(); ++i) {
+    if (scan.xyz[i].squaredNorm() < 1e-12) continue;  // a no-return stored as zeros (KITTI .bin of an Ouster)
     const Eigen::Vector3d p = R * scan.xyz[i] + t;
     const double z = p.z();
     if (!(z >= cfg.min_depth) || std::abs(p.x()) > z * th || std::abs(p.y()) > z * tv) continue;
