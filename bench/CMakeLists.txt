@@ -17,3 +17,8 @@ target_link_libraries(sylva_bench_map PRIVATE sylva_map sylva_sim sylva_io TBB::
 add_executable(sylva_bench_ros bench_ros.cpp)
 target_link_libraries(sylva_bench_ros PRIVATE sylva_ros benchmark::benchmark)
 target_compile_definitions(sylva_bench_ros PRIVATE SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}")
+
+# Image-LiDAR fusion speed (issue 8, docs/RESULTS.md "Camera fusion").
+add_executable(sylva_bench_fusion bench_fusion.cpp)
+target_link_libraries(sylva_bench_fusion PRIVATE sylva_fusion sylva_sim sylva_io benchmark::benchmark)
+target_compile_definitions(sylva_bench_fusion PRIVATE SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}")
