@@ -12,6 +12,7 @@
 
 #include "sylva/core/allocator.hpp"
 #include "sylva/core/error.hpp"
+#include "grid_command.hpp"
 #include "fuse_command.hpp"
 #include "map_command.hpp"
 #include "odometry_command.hpp"
@@ -201,6 +202,18 @@ int main(int argc, char** argv) {
   map->add_option("--config", mp.config, "YAML file overriding the map defaults (voxel_size, max_range, ...)");
   map->add_option("--frames", mp.frames, "Map only the first N scans")->check(CLI::NonNegativeNumber);
 
+  sylva::app::GridArgs gr;
+  CLI::App* grid = app.add_subcommand("grid", "Semantic-geometric grid (Overcoming Nature §IV): layers, merged map + report.json");
+  grid->add_option("INPUT", gr.input, "sylva sequence")->required();
+  grid->add_option("--out", gr.out, "Output directory")->required();
+  grid->add_option("--poses", gr.poses, "odometry (sylva's LIO), gt (the simulator's) or a TUM file of base poses")
+      ->capture_default_str();
+  grid->add_option("--semantics", gr.semantics, "labels (the simulator's per-point classes) or camera (image-LiDAR fusion)")
+      ->check(CLI::IsMember({"labels", "camera"}))
+      ->capture_default_str();
+  grid->add_option("--config", gr.config, "YAML file overriding the grid defaults (resolution, obstacle_threshold, ...)");
+  grid->add_option("--frames", gr.frames, "Process only the first N scans")->check(CLI::NonNegativeNumber);
+
   sylva::app::FuseArgs fu;
   CLI::App* fuse = app.add_subcommand(
       "fuse", "Image-LiDAR semantic fusion (Overcoming Nature §IV-A): fused.ply + overlay.png + report.json");
@@ -270,6 +283,10 @@ int main(int argc, char** argv) {
     if (*map) {
       mp.progress = !quiet && (progress || isatty(2));
       return sylva::app::run_map(mp);
+    }
+    if (*grid) {
+      gr.progress = !quiet && (progress || isatty(2));
+      return sylva::app::run_grid(gr);
     }
     if (*odometry) {
       od.progress = !quiet && (progress || isatty(2));

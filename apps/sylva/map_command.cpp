@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "report_util.hpp"
+#include "scan_poses.hpp"
 #include "sylva/core/config.hpp"
 #include "sylva/core/error.hpp"
 #include "sylva/core/file_util.hpp"
@@ -55,48 +56,20 @@ int run_map(const MapArgs& args) {
   if (frames == 0) throw Error("the sequence holds no scans", args.input);
 
   // Poses: a trajectory (ground truth at the IMU rate, or a file) or sylva's odometry per scan.
-  std::optional<io::Trajectory> trajectory;
-  std::optional<odometry::LidarInertialOdometry> lio;
-  std::vector<ImuSample> imu;
-  odometry::OdometryConfig od_config;
-  if (args.poses == "gt") {
-    const fs::path gt = fs::path(args.input) / "gt" / "poses_imu.tum";
-    if (!fs::exists(gt)) throw Error("--poses gt needs the simulator's ground truth", gt.string());
-    trajectory = io::read_tum(gt.string());
-  } else if (args.poses == "odometry") {
-    const fs::path imu_csv = fs::path(args.input) / "imu.csv";
-    if (fs::exists(imu_csv)) imu = io::read_imu_csv(imu_csv.string());
-    od_config.use_imu = !imu.empty();
-    lio.emplace(od_config, T_base_lidar, io::from_pose_array(meta.imu.T_base_imu));
-  } else {
-    trajectory = io::read_tum(args.poses);
-  }
-  if (trajectory && trajectory->empty()) throw Error("the trajectory holds no poses", args.poses);
+  ScanPoses poses(args.input, meta, args.poses);
   std::error_code ec;
   fs::create_directories(args.out, ec);
   if (ec) throw Error("cannot create output directory: " + ec.message(), args.out);
 
   map::VdbMap vdb(config);
   std::unordered_map<std::uint64_t, LabelVotes> votes;
-  std::vector<double> t_mapping, t_odometry, t_total;
-  std::size_t imu_next = 0, points = 0, labelled_scans = 0;
+  std::vector<double> t_mapping, t_total;
+  std::size_t points = 0, labelled_scans = 0;
   for (std::size_t k = 0; k < frames; ++k) {
     const auto t0 = clock::now();
     PointCloud scan = io::read_sequence_scan(args.input, int(k)).cloud;
     remove_non_finite(scan);
-    const auto [t_start, t_end] = map::scan_time_span(scan);
-    SE3 T_start, T_end;
-    if (lio) {
-      std::vector<ImuSample> batch;
-      while (imu_next < imu.size() && imu[imu_next].t <= t_end + 1e-9) batch.push_back(imu[imu_next++]);
-      const auto t_od = clock::now();
-      const odometry::FrameResult r = lio->register_frame(scan, batch);
-      t_odometry.push_back(std::chrono::duration<double, std::milli>(clock::now() - t_od).count());
-      T_start = r.start_pose, T_end = r.pose;
-    } else {
-      T_start = map::pose_at(trajectory->stamps, trajectory->poses, t_start);
-      T_end = map::pose_at(trajectory->stamps, trajectory->poses, t_end);
-    }
+    const auto [T_start, T_end] = poses.next(scan);
     const map::WorldScan w = map::world_scan(scan, T_base_lidar, T_start, T_end, min_range);
     // Ground-truth scores as the per-point input until the network (D4.4 §3) provides them.
     const std::vector<float> logits = map::logits_from_labels(w.labels, config.score_clamp);
@@ -138,7 +111,7 @@ int run_map(const MapArgs& args) {
   report["frames"] = frames;
   report["poses"] = args.poses;
   report["timing_ms"] = {{"mapping", stats_ms(t_mapping)}, {"total", stats_ms(t_total)}};
-  if (!t_odometry.empty()) report["timing_ms"]["odometry"] = stats_ms(t_odometry);
+  if (poses.odometry()) report["timing_ms"]["odometry"] = stats_ms(poses.odometry_ms());
   report["hz"] = double(frames) / wall_s;
   report["map"] = {{"voxels_occupied", occupied.size()},
                    {"voxels_known", vdb.num_known()},

@@ -9,7 +9,7 @@
 
 namespace sylva::grid {
 
-void circular_mean_filter(GridMap& map, int src, int dst, double radius) {
+void circular_mean_filter(GridMap& map, int src, int dst, double radius, int fallback) {
   const int n = map.size();
   const int r = int(std::floor(radius / map.resolution() + 1e-9));
   // Unwrapped window and per-row prefix sums of values and valid counts.
@@ -27,10 +27,13 @@ void circular_mean_filter(GridMap& map, int src, int dst, double radius) {
   std::vector<int> half(std::size_t(2 * r + 1));
   for (int dy = -r; dy <= r; ++dy) half[std::size_t(dy + r)] = int(std::floor(std::sqrt(double(r * r - dy * dy)) + 1e-9));
   std::vector<float>& out = map.data(dst);
+  const float* fb = fallback >= 0 ? map.data(fallback).data() : nullptr;
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
-      if (std::isnan(v[std::size_t(j) * n + i])) {
-        out[map.slot(i, j)] = std::numeric_limits<float>::quiet_NaN();
+      const std::size_t s_out = map.slot(i, j);
+      const float own_fallback = fb ? fb[s_out] : std::numeric_limits<float>::quiet_NaN();
+      if (std::isnan(v[std::size_t(j) * n + i]) && std::isnan(own_fallback)) {
+        out[s_out] = std::numeric_limits<float>::quiet_NaN();
         continue;
       }
       double s = 0;
@@ -42,7 +45,7 @@ void circular_mean_filter(GridMap& map, int src, int dst, double radius) {
         s += sum[row + b] - sum[row + a];
         c += cnt[row + b] - cnt[row + a];
       }
-      out[map.slot(i, j)] = float(s / c);
+      out[s_out] = c > 0 ? float(s / c) : own_fallback;
     }
 }
 

@@ -43,6 +43,7 @@ SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
   if (!(robot_height_ > config_.obstacle_threshold && robot_height_ < config_.max_height))
     throw Error("grid robot height must lie between obstacle_threshold and max_height", std::to_string(robot_height_));
   ground_min_ = map_.add_layer(layer::kGroundMin, kNaN);
+  ground_min_all_ = map_.add_layer(layer::kGroundMinAll, kNaN);
   ground_ = map_.add_layer(layer::kGround, kNaN);
   ground_class_ = map_.add_layer(layer::kGroundClass, kNaN);
   obstacle_class_l_ = map_.add_layer(layer::kObstacleClass, kNaN);
@@ -98,11 +99,14 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
   map_.move_to(base.head<2>());
   const float scan = float(steps_ % (1u << 24));
   std::vector<float>& gmin = map_.data(ground_min_);
+  std::vector<float>& gmin_all = map_.data(ground_min_all_);
   std::vector<float>& elev = map_.data(elevation_);
   std::vector<float>& evar = map_.data(elevation_var_);
   std::vector<float>& escan = map_.data(elevation_scan_);
   const float elev_max = float(base.z() + config_.elevation.max_height_above_base);
-  // ON §IV-B: h+ = min(h-, h(q)); the baseline elevation map fuses the same points.
+  // ON §IV-B: h+ = min(h-, h(q)); the baseline elevation map fuses the same points. Points of
+  // rigid obstacle classes (and canopy) do not feed the ground: a log or trunk cell whose ground
+  // is hidden takes its neighbours' ground in the filter instead of its own top (docs/DECISIONS.md).
   slots_.assign(hits_.size(), kOutside);
   touched_.clear();
   for (std::size_t k = 0; k < hits_.size(); ++k) {
@@ -111,11 +115,12 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
     if (!map_.contains(g)) continue;
     const std::size_t s = map_.slot(g);
     slots_[k] = std::uint32_t(s);
-    if (!(gmin[s] <= h.z)) gmin[s] = h.z;
+    if (!(gmin_all[s] <= h.z)) gmin_all[s] = h.z;
+    if (!excluded_from_ground(h.label) && !(gmin[s] <= h.z)) gmin[s] = h.z;
     if (h.z <= elev_max) fuse_height(elev[s], evar[s], escan[s], h.z, h.variance, scan, config_.elevation);
     if (!touched_flag_[s]) touched_flag_[s] = 1, touched_.push_back(std::uint32_t(s));
   }
-  circular_mean_filter(map_, ground_min_, ground_, config_.ground_filter_radius);
+  circular_mean_filter(map_, ground_min_, ground_, config_.ground_filter_radius, ground_min_all_);
 
   // ON §IV-C: sectors relative to the smoothed ground; per-cell hits of this step.
   const std::vector<float>& ground = map_.data(ground_);

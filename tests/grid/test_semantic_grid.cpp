@@ -131,8 +131,11 @@ TEST(SemanticGrid, UnobservedCellsStayUnknownAndObstaclesClearOverTime) {
   EXPECT_TRUE(std::isnan(at(layer::kGround, 5.0, 5.0)));
   EXPECT_TRUE(std::isnan(at(layer::kElevation, 5.0, 5.0)));
   EXPECT_EQ(at(layer::kObstacle, 0.52, 0.52), 1.f);
-  // The person walks away: p_miss clears the cell within a few scans.
-  for (int k = 0; k < 3; ++k) {
+  // The person walks away: one scan without it keeps the cell, p_miss clears it within 2 s.
+  grid.integrate(c, kSensor);
+  grid.update({0, 0, 0});
+  EXPECT_EQ(at(layer::kObstacle, 0.52, 0.52), 1.f);
+  for (int k = 0; k < 20; ++k) {
     grid.integrate(c, kSensor);
     grid.update({0, 0, 0});
   }

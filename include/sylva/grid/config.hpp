@@ -31,23 +31,23 @@ struct GridConfig {
   // ON §IV-B: circular mean filter over the min-height layer.
   double ground_filter_radius = 0.5;  // m
   // ON §IV-C: sectors relative to the smoothed ground.
-  double obstacle_threshold = 0.1;  // m; below: ground sector
+  double obstacle_threshold = 0.05;  // m; below: ground sector
   double robot_height = 0.0;        // m; 0: the sequence's robot_height_m; above: sky sector
   double max_height = 3.0;          // m; points higher above the ground are ignored
   // ON §IV-D: class probabilities are clamped to [eps, 1 - eps] before the log-odds.
   double probability_clamp = 0.02;
   double class_log_odds_limit = 40.0;  // |L| bound, so a class can still take over
   // ON §IV-E: obstacle and sky occupancy log-odds.
-  double p_hit = 0.7, p_miss = 0.4;
-  double log_odds_min = -2.0, log_odds_max = 3.5;
+  double p_hit = 0.85, p_miss = 0.47;
+  double log_odds_min = -2.0, log_odds_max = 6.0;
   double occupied_log_odds = 0.0;     // binary layers: L > this
   double min_obstacle_weight = 1.0;   // obstacle-class weight (sum of confidences) a cell needs in a scan to count as hit
   double min_sky_hits = 1.0;
-  std::vector<int> obstacle_classes = {id(SemanticClass::Stem), id(SemanticClass::Rock), id(SemanticClass::Deadwood),
-                                       id(SemanticClass::Dynamic)};
+  // Shrubs count: the simulator's traversability truth has them as obstacles within robot height.
+  std::vector<int> obstacle_classes = {id(SemanticClass::Shrub), id(SemanticClass::Stem), id(SemanticClass::Rock),
+                                       id(SemanticClass::Deadwood), id(SemanticClass::Dynamic)};
   // ON §IV-F: ground classes whose cells take the smoothed ground in the merged map.
-  std::vector<int> traversable_classes = {id(SemanticClass::Ground), id(SemanticClass::Grass),
-                                          id(SemanticClass::Shrub)};
+  std::vector<int> traversable_classes = {id(SemanticClass::Ground), id(SemanticClass::Grass)};
   double merge_tolerance = 0.03;  // m; elevation this close to the ground is kept
   double slope_threshold_deg = 45.0;  // steep cells (ON §VI-B)
   ElevationMapConfig elevation;

@@ -17,8 +17,10 @@ inline Sector sector_of(double height_above_ground, double obstacle_threshold, d
 }
 
 // ON §IV-B: circular mean filter of radius `radius` (m) from layer `src` into `dst`, ignoring
-// NaN cells; cells NaN in `src` stay NaN (never observed).
-void circular_mean_filter(GridMap& map, int src, int dst, double radius);
+// NaN cells. A cell NaN in `src` takes the mean of its neighbours if `fallback` (a layer index,
+// or -1) holds a value there (the neighbours' mean, or the fallback value without neighbours);
+// otherwise it stays NaN (never observed).
+void circular_mean_filter(GridMap& map, int src, int dst, double radius, int fallback = -1);
 
 // ON §IV-D: one semantic observation of a cell: n[c] hits per class (weights), k classes.
 // L[c] += log(p / (1 - p)) with p = n[c] / N clamped to [eps, 1 - eps]; |L| <= limit.

@@ -22,7 +22,8 @@ namespace sylva::grid {
 
 // Layer names (all float32; NaN = unknown).
 namespace layer {
-inline constexpr const char* kGroundMin = "ground_min";        // ON §IV-B min-height rule
+inline constexpr const char* kGroundMin = "ground_min";        // ON §IV-B min-height rule (no rigid-class points)
+inline constexpr const char* kGroundMinAll = "ground_min_all";  // min-height rule over every point
 inline constexpr const char* kGround = "ground";               // smoothed ground elevation
 inline constexpr const char* kGroundClass = "ground_class";    // argmax class, ground sector (§IV-D)
 inline constexpr const char* kObstacleClass = "obstacle_class";  // argmax class, obstacle sector
@@ -66,11 +67,14 @@ class SemanticGrid {
     std::uint16_t label;  // kNumClasses: none
   };
   void merge_cell(std::size_t s);
+  bool excluded_from_ground(std::uint16_t label) const {
+    return label < kNumClasses && (obstacle_class_[label] || label == id(SemanticClass::Canopy));
+  }
 
   GridConfig config_;
   double robot_height_;
   GridMap map_;
-  int ground_min_, ground_, ground_class_, obstacle_class_l_, obstacle_lo_, sky_lo_, obstacle_, sky_, elevation_,
+  int ground_min_, ground_min_all_, ground_, ground_class_, obstacle_class_l_, obstacle_lo_, sky_lo_, obstacle_, sky_, elevation_,
       elevation_var_, elevation_scan_, merged_, slope_elevation_, slope_merged_;
   std::vector<int> ground_class_layers_, obstacle_class_layers_;
   std::vector<bool> obstacle_class_, traversable_class_;
