@@ -43,8 +43,8 @@ void check_gray(const io::Image8& img, const char* what) {
                 " channels, " + std::to_string(img.width) + "x" + std::to_string(img.height) + ")");
 }
 
-// Pixels within r (Chebyshev) of a pixel with another class: a separable max filter of the
-// "differs from a 4-neighbour" mask.
+// Pixels within r >= 1 (Chebyshev) of a pixel with another class: the pixels that differ from a
+// 4-neighbour (distance 1), grown by r - 1 with a separable max filter.
 std::vector<std::uint8_t> border_mask(const Segmentation& s, int r) {
   const int w = s.width, h = s.height;
   std::vector<std::uint8_t> m(s.label.size(), 0), tmp(s.label.size(), 0);
@@ -55,7 +55,8 @@ std::vector<std::uint8_t> border_mask(const Segmentation& s, int r) {
           (u > 0 && s.label_at(u - 1, v) != l) || (v > 0 && s.label_at(u, v - 1) != l))
         m[std::size_t(v) * w + u] = 1;
     }
-  for (int pass = 0; pass < 2; ++pass) {  // rows, then columns
+  r -= 1;
+  for (int pass = 0; pass < 2 && r > 0; ++pass) {  // rows, then columns
     for (int v = 0; v < h; ++v)
       for (int u = 0; u < w; ++u) {
         std::uint8_t any = 0;

@@ -34,7 +34,7 @@ ClassMap load_class_map(const std::string& path);  // throws sylva::Error naming
 struct NoiseConfig {
   double flip_probability = 0.0;   // a pixel takes a random other class
   double flip_confidence = 0.3;    // confidence of a flipped pixel
-  int border_px = 0;               // pixels within this distance of a class border ...
+  int border_px = 0;               // pixels within this distance of a pixel of another class ...
   double border_confidence = 0.4;  // ... get this confidence
   std::uint64_t seed = 1;
   template <class V>
