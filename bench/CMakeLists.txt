@@ -22,3 +22,7 @@ target_compile_definitions(sylva_bench_ros PRIVATE SYLVA_SHARED_DATA="${SYLVA_SH
 add_executable(sylva_bench_fusion bench_fusion.cpp)
 target_link_libraries(sylva_bench_fusion PRIVATE sylva_fusion sylva_sim sylva_io benchmark::benchmark)
 target_compile_definitions(sylva_bench_fusion PRIVATE SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}")
+
+# Semantic grid merged-map update rate (issue 9, docs/RESULTS.md "Semantic grid").
+add_executable(sylva_bench_grid bench_grid.cpp)
+target_link_libraries(sylva_bench_grid PRIVATE sylva_grid sylva_map sylva_io)
