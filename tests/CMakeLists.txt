@@ -59,6 +59,8 @@ foreach(t ${SYLVA_FUSION_TESTS})
   get_filename_component(name ${t} NAME_WE)
   sylva_add_test(${name} ${t} sylva_fusion sylva_sim sylva_io opencv_core opencv_calib3d opencv_dnn)
   target_compile_definitions(${name} PRIVATE SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
+  add_dependencies(${name} sylva)  # test_fuse_cli runs the binary
 endforeach()
 file(GLOB SYLVA_ROS_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ros/test_*.cpp)
 foreach(t ${SYLVA_ROS_TESTS})
