@@ -8,7 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
-#include <unordered_set>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
@@ -17,6 +17,9 @@
 #include "sylva/core/config.hpp"
 #include "sylva/core/error.hpp"
 #include "sylva/core/file_util.hpp"
+#include "sylva/fusion/fusion.hpp"
+#include "sylva/fusion/segmentation.hpp"
+#include "sylva/fusion/sequence_input.hpp"
 #include "sylva/grid/evaluation.hpp"
 #include "sylva/grid/semantic_grid.hpp"
 #include "sylva/io/cloud_io.hpp"
@@ -156,8 +159,6 @@ int run_grid(const GridArgs& args) {
     throw Error("grid reads a sylva sequence directory", args.input);
   if (args.semantics != "labels" && args.semantics != "camera")
     throw Error("--semantics must be labels or camera", args.semantics);
-  if (args.semantics == "camera")
-    throw Error("--semantics camera needs the camera fusion stage (issue 8), not in this build yet", args.input);
   const io::SequenceMeta meta = io::read_sequence_meta(args.input);
   grid::GridConfig config;
   if (!args.config.empty()) config = load_config<grid::GridConfig>(args.config);
@@ -170,6 +171,19 @@ int run_grid(const GridArgs& args) {
   if (frames == 0) throw Error("the sequence holds no scans", args.input);
 
   ScanPoses poses(args.input, meta, args.poses);
+  // --semantics camera: ON §IV-A image-LiDAR fusion of each scan with its camera frame
+  // (sylva_fusion, segmentation back end: the simulator's class images).
+  std::vector<double> camera_times;
+  std::unique_ptr<fusion::Segmenter> segmenter;
+  const fusion::FusionConfig fusion_config;
+  fusion::FusionStats fusion_total;
+  std::vector<double> t_fusion;
+  std::size_t agreement_num = 0;
+  if (args.semantics == "camera") {
+    if (!meta.camera.enabled) throw Error("--semantics camera needs a sequence with camera images", args.input);
+    camera_times = fusion::read_camera_times(args.input);
+    segmenter = fusion::make_segmenter(fusion::SegmentationConfig{});
+  }
   // Ground truth (simulator): base trajectory for the truth cloud and for anchoring estimated
   // poses to the ground-truth frame at the first scan; rasters and footprint for the metrics.
   const std::optional<io::Trajectory> gt = ground_truth_trajectory(args.input);
@@ -213,10 +227,35 @@ int run_grid(const GridArgs& args) {
       if (!T_anchor) T_anchor = map::pose_at(gt->stamps, gt->poses, te) * T_end.inverse();
       T_start = *T_anchor * T_start, T_end = *T_anchor * T_end;
     }
-    const map::WorldScan w = map::world_scan(scan, T_base_lidar, T_start, T_end, config.min_range);
+    const ExtraField* confidence = nullptr;
+    PointCloud fused;
+    if (segmenter) {
+      const auto tf = clock_type::now();
+      const auto pose_at_t = [&](double t) {
+        return interpolate(T_start, T_end, te > ts ? std::clamp((t - ts) / (te - ts), 0.0, 1.0) : 1.0);
+      };
+      const fusion::SequenceFrame f = fusion::load_sequence_frame(args.input, meta, int(k), camera_times, pose_at_t);
+      fusion::FusionStats st;
+      fused = fusion::fuse(f.scan, f.T_camera_lidar, f.camera, segmenter->segment(f.images), fusion_config, &st);
+      if (fused.size() != scan.size()) throw Error("fused scan differs in size from the scan", io::sequence_scan_path(args.input, int(k)));
+      t_fusion.push_back(ms_since(tf));
+      fusion_total.input_points += st.input_points, fusion_total.projected_points += st.projected_points;
+      if (st.label_agreement) {
+        fusion_total.agreement_points += st.agreement_points;
+        agreement_num += std::size_t(std::lround(*st.label_agreement * double(st.agreement_points)));
+      }
+      confidence = fused.extra("confidence");
+    }
+    // min_range 0: one world point per scan point (the grid drops close points itself).
+    const map::WorldScan w = map::world_scan(scan, T_base_lidar, T_start, T_end, 0.0);
     PointCloud cloud;  // the semantic point cloud, world frame
     cloud.xyz = w.points;
-    cloud.label = w.labels;
+    if (segmenter) {
+      cloud.label = fused.label;
+      if (confidence) cloud.add_extra("confidence").values = confidence->values;
+    } else {
+      cloud.label = w.labels;
+    }
     const auto t1 = clock_type::now();
     sgrid.integrate(cloud, w.origin);
     sgrid.update(T_end.translation());
@@ -263,6 +302,12 @@ int run_grid(const GridArgs& args) {
   report["semantics"] = args.semantics;
   report["timing_ms"] = {{"grid", stats_ms(t_grid)}, {"total", stats_ms(t_total)}};
   if (poses.odometry()) report["timing_ms"]["odometry"] = stats_ms(poses.odometry_ms());
+  if (segmenter) {
+    report["timing_ms"]["fusion"] = stats_ms(t_fusion);
+    report["fusion"] = {{"input_points", fusion_total.input_points}, {"projected_points", fusion_total.projected_points}};
+    if (fusion_total.agreement_points)
+      report["fusion"]["label_agreement"] = double(agreement_num) / double(fusion_total.agreement_points);
+  }
   report["hz"] = double(frames) / wall_s;
   report["grid"] = {{"resolution_m", config.resolution}, {"length_m", config.length}, {"robot_height_m", robot_height},
                     {"points", points}};

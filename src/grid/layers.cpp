@@ -49,6 +49,48 @@ void circular_mean_filter(GridMap& map, int src, int dst, double radius, int fal
     }
 }
 
+void circular_min_filter(GridMap& map, int src, int dst, double radius) {
+  const int n = map.size();
+  const int r = int(std::floor(radius / map.resolution() + 1e-9));
+  const std::vector<float> v = map.unwrapped(src);
+  // Row-wise sliding minima for each half width (one pass per distinct width), then the disc
+  // as the minimum over its rows.
+  std::vector<int> half(std::size_t(2 * r + 1));
+  for (int dy = -r; dy <= r; ++dy) half[std::size_t(dy + r)] = int(std::floor(std::sqrt(double(r * r - dy * dy)) + 1e-9));
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<std::vector<float>> rowmin(std::size_t(r + 1));
+  for (int h = 0; h <= r; ++h) {
+    if (std::find(half.begin(), half.end(), h) == half.end()) continue;
+    std::vector<float>& m = rowmin[std::size_t(h)];
+    m.assign(std::size_t(n) * n, inf);
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        float best = inf;
+        for (int x = std::max(i - h, 0); x <= std::min(i + h, n - 1); ++x) {
+          const float z = v[std::size_t(j) * n + x];
+          if (z < best) best = z;  // NaN compares false
+        }
+        m[std::size_t(j) * n + i] = best;
+      }
+  }
+  std::vector<float>& out = map.data(dst);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      float best = inf;
+      for (int dy = std::max(-r, -j); dy <= std::min(r, n - 1 - j); ++dy)
+        best = std::min(best, rowmin[std::size_t(half[std::size_t(dy + r)])][std::size_t(j + dy) * n + i]);
+      out[map.slot(i, j)] = best == inf ? std::numeric_limits<float>::quiet_NaN() : best;
+    }
+}
+
+void reject_above(GridMap& map, int src, int floor, int dst, double max_step) {
+  const std::vector<float>& a = map.data(src);
+  const std::vector<float>& f = map.data(floor);
+  std::vector<float>& out = map.data(dst);
+  for (std::size_t s = 0; s < a.size(); ++s)
+    out[s] = a[s] <= f[s] + float(max_step) ? a[s] : std::numeric_limits<float>::quiet_NaN();
+}
+
 void accumulate_class_log_odds(float* const* L, std::size_t slot, const float* n, int k, double eps, double limit) {
   double total = 0;
   for (int c = 0; c < k; ++c) total += n[c];

@@ -44,6 +44,7 @@ SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
     throw Error("grid robot height must lie between obstacle_threshold and max_height", std::to_string(robot_height_));
   ground_min_ = map_.add_layer(layer::kGroundMin, kNaN);
   ground_min_all_ = map_.add_layer(layer::kGroundMinAll, kNaN);
+  ground_floor_ = map_.add_layer("ground_floor", kNaN);
   ground_ = map_.add_layer(layer::kGround, kNaN);
   ground_class_ = map_.add_layer(layer::kGroundClass, kNaN);
   obstacle_class_l_ = map_.add_layer(layer::kObstacleClass, kNaN);
@@ -69,6 +70,8 @@ SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
   counts_ground_.assign(cells * kNumClasses, 0.f);
   counts_obstacle_.assign(cells * kNumClasses, 0.f);
   obstacle_weight_.assign(cells, 0.f);
+  unknown_obstacle_.assign(cells, 0.f);
+  unknown_high_.assign(cells, 0.f);
   sky_hits_.assign(cells, 0.f);
   touched_flag_.assign(cells, 0);
 }
@@ -120,7 +123,13 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
     if (h.z <= elev_max) fuse_height(elev[s], evar[s], escan[s], h.z, h.variance, scan, config_.elevation);
     if (!touched_flag_[s]) touched_flag_[s] = 1, touched_.push_back(std::uint32_t(s));
   }
-  circular_mean_filter(map_, ground_min_, ground_, config_.ground_filter_radius, ground_min_all_);
+  if (config_.ground_max_step > 0) {  // cells far above their neighbourhood's minimum are not ground
+    circular_min_filter(map_, ground_min_, ground_floor_, config_.ground_filter_radius);
+    reject_above(map_, ground_min_, ground_floor_, ground_floor_, config_.ground_max_step);
+    circular_mean_filter(map_, ground_floor_, ground_, config_.ground_filter_radius, ground_min_all_);
+  } else {
+    circular_mean_filter(map_, ground_min_, ground_, config_.ground_filter_radius, ground_min_all_);
+  }
 
   // ON §IV-C: sectors relative to the smoothed ground; per-cell hits of this step.
   const std::vector<float>& ground = map_.data(ground_);
@@ -136,6 +145,10 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
       if (labelled) counts_obstacle_[s * kNumClasses + h.label] += h.weight;
       if (h.label == kNoSemantics) obstacle_weight_[s] += 1.f;
       else if (labelled && obstacle_class_[h.label]) obstacle_weight_[s] += h.weight;
+      else if (!labelled) {  // outside the camera: the class layer decides
+        unknown_obstacle_[s] += 1.f;
+        if (h.z - ground[s] >= config_.unknown_min_height) unknown_high_[s] += 1.f;
+      }
     } else if (sec == Sector::Sky) {
       sky_hits_[s] += 1.f;  // geometry only
     }
@@ -168,6 +181,13 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
       accumulate_class_log_odds(Lo, s, no, kNumClasses, config_.probability_clamp, config_.class_log_odds_limit);
       oclass[s] = float(argmax_class(Lo, s, kNumClasses));
     }
+    // ON §IV-E: LiDAR returns of this step combined with the obstacle-sector class layer: returns
+    // without a class of their own count when the cell's accumulated class is an obstacle class.
+    // A cell no class has reached yet counts them too with unknown_is_obstacle (conservative).
+    if (std::isnan(oclass[s]))
+      obstacle_weight_[s] += config_.unknown_is_obstacle ? unknown_high_[s] : 0.f;
+    else if (obstacle_class_[std::size_t(oclass[s])])
+      obstacle_weight_[s] += unknown_obstacle_[s];
     const bool obstacle_hit = obstacle_weight_[s] >= float(config_.min_obstacle_weight);
     const bool sky_hit = sky_hits_[s] >= float(config_.min_sky_hits);
     olo[s] = occupancy_update(std::isnan(olo[s]) ? 0.f : olo[s], obstacle_hit, l_hit, l_miss, lo, hi);
@@ -176,7 +196,7 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
     sky[s] = slo[s] > occ ? 1.f : 0.f;
     std::fill_n(ng, kNumClasses, 0.f);
     std::fill_n(no, kNumClasses, 0.f);
-    obstacle_weight_[s] = sky_hits_[s] = 0.f;
+    obstacle_weight_[s] = sky_hits_[s] = unknown_obstacle_[s] = unknown_high_[s] = 0.f;
     touched_flag_[s] = 0;
   }
 

@@ -168,3 +168,30 @@ TEST(Layers, CircularMeanFilterIgnoresUnknownCells) {
   EXPECT_FLOAT_EQ(m.data(dst)[m.slot(10, 10)], 2.f);
   EXPECT_TRUE(std::isnan(m.data(dst)[m.slot(11, 10)]));  // unobserved stays unknown
 }
+
+TEST(SemanticGrid, UnlabelledReturnsFollowTheClassLayer) {
+  // Camera semantics: points outside the image have class 0. A cell the camera once saw as a
+  // stem stays an obstacle on LiDAR returns alone; one it saw as grass does not become one.
+  SemanticGrid grid(Scene::make_config(), 1.1);
+  const GridMap& m = grid.map();
+  auto at = [&](const char* l, double x, double y) { return m.data(m.layer(l))[m.slot(m.lattice({x, y}))]; };
+  auto scan = [&](SemanticClass seen) {
+    PointCloud c;
+    for (double x = 0; x < 2; x += 0.05)
+      for (double y = 0; y < 1; y += 0.05) add(c, x, y, 0.0, SemanticClass::Ground);
+    for (double z = 0.2; z < 0.9; z += 0.05) {
+      add(c, 0.52, 0.52, z, seen);
+      add(c, 1.52, 0.52, z, seen == SemanticClass::Unknown ? seen : SemanticClass::Grass);
+    }
+    return c;
+  };
+  grid.integrate(scan(SemanticClass::Stem), kSensor);
+  grid.update({0, 0, 0});
+  for (int k = 0; k < 30; ++k) {
+    grid.integrate(scan(SemanticClass::Unknown), kSensor);
+    grid.update({0, 0, 0});
+  }
+  EXPECT_EQ(at(layer::kObstacle, 0.52, 0.52), 1.f);
+  EXPECT_EQ(at(layer::kObstacle, 1.52, 0.52), 0.f);
+  EXPECT_EQ(at(layer::kObstacleClass, 1.52, 0.52), float(id(SemanticClass::Grass)));
+}

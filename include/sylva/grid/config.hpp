@@ -30,6 +30,9 @@ struct GridConfig {
   double max_range = 30.0;  // m
   // ON §IV-B: circular mean filter over the min-height layer.
   double ground_filter_radius = 0.5;  // m
+  // Cells whose minimum is more than this above the lowest minimum within the filter radius are
+  // left out of the mean (trunk / log / bush cells whose ground is hidden); 0: plain mean filter.
+  double ground_max_step = 0.15;  // m
   // ON §IV-C: sectors relative to the smoothed ground.
   double obstacle_threshold = 0.05;  // m; below: ground sector
   double robot_height = 0.0;        // m; 0: the sequence's robot_height_m; above: sky sector
@@ -43,6 +46,10 @@ struct GridConfig {
   double occupied_log_odds = 0.0;     // binary layers: L > this
   double min_obstacle_weight = 1.0;   // obstacle-class weight (sum of confidences) a cell needs in a scan to count as hit
   double min_sky_hits = 1.0;
+  // Obstacle-sector returns without a class (outside the camera) in a cell that no class has
+  // reached yet count as obstacle hits until the camera sees the cell.
+  bool unknown_is_obstacle = true;
+  double unknown_min_height = 0.08;  // m; in such cells only returns this high above the ground count
   // Shrubs count: the simulator's traversability truth has them as obstacles within robot height.
   std::vector<int> obstacle_classes = {id(SemanticClass::Shrub), id(SemanticClass::Stem), id(SemanticClass::Rock),
                                        id(SemanticClass::Deadwood), id(SemanticClass::Dynamic)};
@@ -55,11 +62,13 @@ struct GridConfig {
   template <class V>
   void visit(V& v) {
     v("resolution", resolution); v("length", length); v("min_range", min_range); v("max_range", max_range);
-    v("ground_filter_radius", ground_filter_radius); v("obstacle_threshold", obstacle_threshold);
+    v("ground_filter_radius", ground_filter_radius);
+    v("ground_max_step", ground_max_step); v("obstacle_threshold", obstacle_threshold);
     v("robot_height", robot_height); v("max_height", max_height); v("probability_clamp", probability_clamp);
     v("class_log_odds_limit", class_log_odds_limit); v("p_hit", p_hit); v("p_miss", p_miss);
     v("log_odds_min", log_odds_min); v("log_odds_max", log_odds_max); v("occupied_log_odds", occupied_log_odds);
     v("min_obstacle_weight", min_obstacle_weight); v("min_sky_hits", min_sky_hits);
+    v("unknown_is_obstacle", unknown_is_obstacle); v("unknown_min_height", unknown_min_height);
     v("obstacle_classes", obstacle_classes); v("traversable_classes", traversable_classes);
     v("merge_tolerance", merge_tolerance); v("slope_threshold_deg", slope_threshold_deg); v("elevation", elevation);
   }

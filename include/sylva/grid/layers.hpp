@@ -22,6 +22,12 @@ inline Sector sector_of(double height_above_ground, double obstacle_threshold, d
 // otherwise it stays NaN (never observed).
 void circular_mean_filter(GridMap& map, int src, int dst, double radius, int fallback = -1);
 
+// Circular minimum filter (erosion) of radius `radius` (m), NaN cells ignored; a cell with no
+// valid neighbour (itself included) is NaN.
+void circular_min_filter(GridMap& map, int src, int dst, double radius);
+// dst = src where src <= floor + max_step, else NaN (outlier cells above the local minimum).
+void reject_above(GridMap& map, int src, int floor, int dst, double max_step);
+
 // ON §IV-D: one semantic observation of a cell: n[c] hits per class (weights), k classes.
 // L[c] += log(p / (1 - p)) with p = n[c] / N clamped to [eps, 1 - eps]; |L| <= limit.
 // Returns the argmax class; L is k separate layers at the same slot.

@@ -7,8 +7,10 @@
 //   for each step: grid.integrate(cloud_world, sensor_origin) (per LiDAR); grid.update(base_position);
 //
 // A semantic cloud is a PointCloud in the world frame with `label` (sylva class ids) and an
-// optional "confidence" extra (0..1, weights the class hits). Without labels the cloud only feeds
-// the geometry, and every obstacle-sector return counts as an obstacle hit.
+// optional "confidence" extra (0..1, weights the class hits). Points of class 0 (unknown: outside
+// the camera) add no class hit; in the obstacle sector they count as obstacle hits where the cell's
+// accumulated class is an obstacle class. A cloud without labels feeds only the geometry, and every
+// obstacle-sector return counts as an obstacle hit.
 #include <cstdint>
 #include <vector>
 
@@ -74,7 +76,7 @@ class SemanticGrid {
   GridConfig config_;
   double robot_height_;
   GridMap map_;
-  int ground_min_, ground_min_all_, ground_, ground_class_, obstacle_class_l_, obstacle_lo_, sky_lo_, obstacle_, sky_, elevation_,
+  int ground_min_, ground_min_all_, ground_floor_, ground_, ground_class_, obstacle_class_l_, obstacle_lo_, sky_lo_, obstacle_, sky_, elevation_,
       elevation_var_, elevation_scan_, merged_, slope_elevation_, slope_merged_;
   std::vector<int> ground_class_layers_, obstacle_class_layers_;
   std::vector<bool> obstacle_class_, traversable_class_;
@@ -82,7 +84,7 @@ class SemanticGrid {
   std::vector<Hit> hits_;
   std::vector<std::uint32_t> slots_;  // per hit; kOutside if outside the window
   double base_z_ = 0.0;
-  std::vector<float> counts_ground_, counts_obstacle_, obstacle_weight_, sky_hits_;
+  std::vector<float> counts_ground_, counts_obstacle_, obstacle_weight_, unknown_obstacle_, unknown_high_, sky_hits_;
   std::vector<std::uint8_t> touched_flag_;
   std::vector<std::uint32_t> touched_;
   std::uint64_t steps_ = 0;
