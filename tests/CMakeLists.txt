@@ -44,7 +44,8 @@ endforeach()
 file(GLOB SYLVA_GRID_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/grid/test_*.cpp)
 foreach(t ${SYLVA_GRID_TESTS})
   get_filename_component(name ${t} NAME_WE)
-  sylva_add_test(${name} ${t} sylva_grid)
+  sylva_add_test(${name} ${t} sylva_grid nlohmann_json::nlohmann_json)
+  add_dependencies(${name} sylva)  # test_grid_cli runs the binary
 endforeach()
 # Map tests compare against OctoMap (the peer of bench/bench_map.cpp) on small cases.
 find_package(octomap REQUIRED)
