@@ -43,6 +43,8 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 list(APPEND CMAKE_MODULE_PATH /usr/lib/x86_64-linux-gnu/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
+# libtorch 1.13 (Debian libtorch-dev, CPU): the traversability network (issue 5), src/learning only.
+find_package(Torch REQUIRED CONFIG PATHS /usr/lib/x86_64-linux-gnu/cmake/Torch)
 
 add_subdirectory(src/core)
 add_subdirectory(src/io)
@@ -53,6 +55,7 @@ add_subdirectory(src/ros)
 add_subdirectory(src/map)
 add_subdirectory(src/grid)
 add_subdirectory(src/fusion)
+add_subdirectory(src/learning)
 add_subdirectory(apps/sylva)
 
 if(SYLVA_BUILD_TESTS)

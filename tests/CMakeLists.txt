@@ -76,3 +76,10 @@ add_test(NAME ros_js_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/js/setup
 set_tests_properties(ros_js_setup PROPERTIES FIXTURES_SETUP ros_js TIMEOUT 300)
 target_compile_definitions(test_js_interop PRIVATE SYLVA_ROS_JS_DIR="${SYLVA_ROS_JS_DIR}")
 set_tests_properties(test_js_interop PROPERTIES FIXTURES_REQUIRED ros_js)
+file(GLOB SYLVA_LEARNING_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/learning/test_*.cpp)
+foreach(t ${SYLVA_LEARNING_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  sylva_add_test(${name} ${t} sylva_learning sylva_io sylva_sim ${TORCH_LIBRARIES} TBB::tbb nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/learning)
+  add_dependencies(${name} sylva)  # test_learning_cli runs the binary
+endforeach()

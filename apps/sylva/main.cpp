@@ -13,6 +13,7 @@
 #include "sylva/core/allocator.hpp"
 #include "sylva/core/error.hpp"
 #include "grid_command.hpp"
+#include "learning_commands.hpp"
 #include "fuse_command.hpp"
 #include "map_command.hpp"
 #include "odometry_command.hpp"
@@ -202,6 +203,23 @@ int main(int argc, char** argv) {
   map->add_option("--config", mp.config, "YAML file overriding the map defaults (voxel_size, max_range, ...)");
   map->add_option("--frames", mp.frames, "Map only the first N scans")->check(CLI::NonNegativeNumber);
 
+  sylva::app::TrainArgs tr;
+  CLI::App* train = app.add_subcommand("train", "Train the sparse traversability network (D4.4 §3): model.pt + log.csv");
+  train->add_option("--train", tr.train, "Training sylva sequences");
+  train->add_option("--val", tr.val, "Validation sylva sequences (held out by sequence)");
+  train->add_option("--out", tr.out, "Output directory");
+  train->add_option("--config", tr.config, "YAML file with net: and train: sections overriding the defaults");
+  train->add_option("--iterations", tr.iterations, "Training iterations (scans)")->check(CLI::NonNegativeNumber);
+  train->add_flag("--resume", tr.resume, "Continue from --out's checkpoint");
+  train->add_flag("--summary", tr.summary, "Print the network's parameters and their count");
+
+  sylva::app::ClassifyArgs cl;
+  CLI::App* classify = app.add_subcommand("classify", "Per-point traversability scores + 4-class labels (D4.4 §3) + report.json");
+  classify->add_option("INPUT", cl.input, "sylva sequence")->required();
+  classify->add_option("--model", cl.model, "Trained model (models/traversability.pt)")->required();
+  classify->add_option("--out", cl.out, "Output directory")->required();
+  classify->add_option("--frames", cl.frames, "Classify only the first N scans")->check(CLI::NonNegativeNumber);
+
   sylva::app::GridArgs gr;
   CLI::App* grid = app.add_subcommand("grid", "Semantic-geometric grid (Overcoming Nature §IV): layers, merged map + report.json");
   grid->add_option("INPUT", gr.input, "sylva sequence")->required();
@@ -283,6 +301,14 @@ int main(int argc, char** argv) {
     if (*map) {
       mp.progress = !quiet && (progress || isatty(2));
       return sylva::app::run_map(mp);
+    }
+    if (*train) {
+      tr.progress = !quiet && (progress || isatty(2));
+      return sylva::app::run_train(tr);
+    }
+    if (*classify) {
+      cl.progress = !quiet && (progress || isatty(2));
+      return sylva::app::run_classify(cl);
     }
     if (*grid) {
       gr.progress = !quiet && (progress || isatty(2));

@@ -1,0 +1,39 @@
+#include "sylva/learning/labels.hpp"
+
+#include "sylva/core/classes.hpp"
+#include "sylva/map/traversability.hpp"
+
+namespace sylva::learning {
+
+const char* label4_name(int l) {
+  static const char* names[] = {"ground", "shrub", "stem", "canopy"};
+  return l >= 0 && l < 4 ? names[l] : "ignore";
+}
+
+std::uint8_t label4_from_sylva(std::uint16_t c) {
+  switch (static_cast<SemanticClass>(c)) {
+    case SemanticClass::Ground: return kGround;
+    case SemanticClass::Grass:
+    case SemanticClass::Shrub: return kShrub;
+    case SemanticClass::Stem:
+    case SemanticClass::Deadwood: return kStem;
+    case SemanticClass::Canopy: return kCanopy;
+    default: return kIgnore;
+  }
+}
+
+std::optional<float> traversability_target(std::uint16_t c) {
+  if (const auto s = map::class_score(c)) return float(*s);
+  return std::nullopt;
+}
+
+std::uint8_t label4_from_kitti(std::uint16_t id, double height, double canopy_height) {
+  switch (id) {
+    case 40: case 44: case 48: case 49: case 72: return kGround;
+    case 70: return height > canopy_height ? kCanopy : kShrub;
+    case 71: case 80: return kStem;
+    default: return kIgnore;
+  }
+}
+
+}  // namespace sylva::learning

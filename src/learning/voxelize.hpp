@@ -1,0 +1,24 @@
+#pragma once
+// Voxelisation of a scan at NetConfig::voxel_size with point-to-voxel map (D4.4 §3).
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "sylva/learning/config.hpp"
+
+namespace sylva::learning {
+
+struct VoxelScan {
+  std::vector<int> coords;                // x y z per voxel
+  std::vector<float> feats;               // kInFeatures per voxel: mean of 1, z / 2, range / 20
+  std::vector<std::int32_t> point_voxel;  // per point, -1 outside the range gate
+  std::vector<std::uint8_t> label;        // per voxel majority 4-class label (kIgnore if none)
+  std::vector<float> target;              // per voxel traversability target of the majority class, NaN if none
+  int size() const { return int(coords.size() / 3); }
+};
+
+// Points in the sensor frame; `labels` (sylva classes) may be null.
+VoxelScan voxelize(const std::vector<Eigen::Vector3f>& points, const std::uint16_t* labels, const NetConfig& cfg);
+
+}  // namespace sylva::learning
