@@ -163,6 +163,7 @@ int main(int argc, char** argv) {
   odometry->add_option("INPUT", od.input, "sylva sequence or KITTI sequence directory")->required();
   odometry->add_option("--out", od.out, "Output directory")->required();
   odometry->add_flag("--no-imu", od.no_imu, "Plain LiDAR odometry: constant-velocity prediction, no gravity term");
+  odometry->add_option("--frames", od.max_frames, "Process only the first N scans (0: all)");
   odometry->add_option("--config", od.config, "YAML file overriding the odometry defaults");
 
   EvalArgs ev;

@@ -99,7 +99,8 @@ int run_odometry(const OdometryArgs& args) {
   odometry::OdometryConfig config;
   if (!args.config.empty()) config = load_config<odometry::OdometryConfig>(args.config);
   if (args.no_imu) config.use_imu = false;
-  const Input in = open_input(args.input);
+  Input in = open_input(args.input);
+  if (args.max_frames > 0) in.frames = std::min(in.frames, args.max_frames);
   if (in.imu.empty()) config.use_imu = false;
   std::error_code ec;
   fs::create_directories(args.out, ec);
@@ -108,6 +109,8 @@ int run_odometry(const OdometryArgs& args) {
   odometry::LidarInertialOdometry lio(config, in.T_base_lidar, in.T_base_imu);
   std::vector<double> t_odometry, t_total;
   std::size_t imu_next = 0, gaps = 0, gravity_frames = 0, iterations = 0;
+  // Per-frame diagnostics (docs/formats.md): what a user checks when a run goes wrong.
+  std::string frames_csv = "frame,time_s,points,keypoints,iterations,correspondences,threshold_m,beta,imu_used,gravity_term,ms\n";
   for (std::size_t k = 0; k < in.frames; ++k) {
     const auto t0 = clock::now();
     PointCloud scan = in.load_scan(k);
@@ -124,6 +127,11 @@ int run_odometry(const OdometryArgs& args) {
     iterations += std::size_t(std::max(r.iterations, 0));
     t_odometry.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
     t_total.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
+    char line[256];
+    std::snprintf(line, sizeof line, "%zu,%.6f,%zu,%zu,%d,%zu,%.5f,%.6g,%d,%d,%.2f\n", k, r.time, scan.size(),
+                  r.keypoints.size(), r.iterations, r.correspondences, r.threshold, r.beta, int(r.imu_used),
+                  int(r.gravity_term), t_odometry.back());
+    frames_csv += line;
     if (args.progress) std::fprintf(stderr, "\rodometry: frame %zu/%zu", k + 1, in.frames);
   }
   if (args.progress) std::fprintf(stderr, "\n");
@@ -160,6 +168,7 @@ int run_odometry(const OdometryArgs& args) {
                           {"ate", j["ate"]}};
   }
   report["peak_rss_mb"] = peak_rss_mb();
+  write_file_atomic((fs::path(args.out) / "frames.csv").string(), frames_csv);
   write_file_atomic((fs::path(args.out) / "report.json").string(), report.dump(2) + "\n");
 
   std::printf("sylva odometry: %zu frames, %.1f Hz end to end, odometry %.1f ms/frame (p95 %.1f)%s\n",

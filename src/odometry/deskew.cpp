@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -61,8 +62,63 @@ ImuAverage average_imu(const std::vector<ImuSample>& samples, double t0, double 
 }
 
 SE3 ImuMotionModel::delta(double dt) const {
-  // Eq. 7-9 expressed relative to the base at the origin time.
-  return SE3(SO3::exp(omega_B * dt), v0_B * dt + 0.5 * acc_kin_B * dt * dt);
+  if (knots.empty()) {
+    // Eq. 7-9 expressed relative to the base at the origin time.
+    return SE3(SO3::exp(omega_B * dt), v0_B * dt + 0.5 * acc_kin_B * dt * dt);
+  }
+  // Last knot at or before dt (before the first: extrapolate from it).
+  auto it = std::upper_bound(knots.begin(), knots.end(), dt, [](double t, const Knot& k) { return t < k.dt; });
+  const Knot& k = it == knots.begin() ? knots.front() : *(it - 1);
+  const double s = dt - k.dt;
+  return SE3(k.T.so3() * SO3::exp(k.omega * s), k.T.translation() + k.v * s + 0.5 * k.acc * s * s);
+}
+
+ImuMotionModel make_motion_model_from_samples(const std::vector<ImuSample>& samples, double t0, double t1,
+                                              const SE3& T_base_imu, const Eigen::Vector3d& gyro_bias,
+                                              const Eigen::Vector3d& v0_B, const SO3& R_NB, double gravity) {
+  ImuMotionModel m;
+  m.v0_B = v0_B;
+  std::vector<const ImuSample*> in;
+  for (const auto& s : samples)
+    if (s.t >= t0 && s.t <= t1) in.push_back(&s);
+  std::sort(in.begin(), in.end(), [](const ImuSample* a, const ImuSample* b) { return a->t < b->t; });
+  if (in.empty() || t1 <= t0) return m;
+  const Eigen::Matrix3d R_BS = T_base_imu.rotation();
+  const Eigen::Vector3d& t_BS = T_base_imu.translation();
+  const std::size_t n = in.size();
+  std::vector<Eigen::Vector3d> w(n), a(n);
+  for (std::size_t i = 0; i < n; ++i) w[i] = R_BS * (in[i]->gyro - gyro_bias);  // eq. 4
+  for (std::size_t i = 0; i < n; ++i) {
+    // Eq. 5 per sample; angular acceleration by central differences of the rate.
+    const std::size_t lo = i > 0 ? i - 1 : i, hi = i + 1 < n ? i + 1 : i;
+    const double span = in[hi]->t - in[lo]->t;
+    const Eigen::Vector3d w_dot = span > 0.0 ? Eigen::Vector3d((w[hi] - w[lo]) / span) : Eigen::Vector3d::Zero();
+    a[i] = R_BS * in[i]->acc - w_dot.cross(t_BS) - w[i].cross(w[i].cross(t_BS));
+  }
+  const Eigen::Vector3d g0 = R_NB.inverse() * Eigen::Vector3d(0, 0, -gravity);  // g^N in the base frame at t0
+  // Between two samples the mean of both (trapezoid: no half-sample lag); before the first and
+  // after the last sample, that sample.
+  SE3 T;
+  Eigen::Vector3d v = v0_B;
+  double tau = 0.0;
+  for (std::size_t i = 0; i <= n; ++i) {
+    const double until = (i < n ? in[i]->t : t1) - t0;
+    const double h = until - tau;
+    if (h > 0.0) {
+      const std::size_t lo = i > 0 ? i - 1 : 0, hi = std::min(i, n - 1);
+      const Eigen::Vector3d w_seg = 0.5 * (w[lo] + w[hi]);
+      const Eigen::Vector3d acc = T.so3() * SO3::exp(0.5 * h * w_seg) * (0.5 * (a[lo] + a[hi])) + g0;  // eq. 1, origin frame
+      m.knots.push_back({tau, T, v, w_seg, acc});
+      T = SE3(T.so3() * SO3::exp(w_seg * h), T.translation() + v * h + 0.5 * acc * h * h);
+      v += acc * h;
+      tau = until;
+    }
+  }
+  if (m.knots.empty()) return m;
+  const double dt = t1 - t0;
+  m.acc_kin_B = (v - v0_B) / dt;
+  m.omega_B = T.so3().log() / dt;
+  return m;
 }
 
 ImuMotionModel make_motion_model(const ImuAverage& imu, const Eigen::Vector3d& v0_B, const SO3& R_NB,
@@ -76,11 +132,19 @@ ImuMotionModel make_motion_model(const ImuAverage& imu, const Eigen::Vector3d& v
 }
 
 namespace {
+// Points come in firing order, and a spinning LiDAR fires all rings of a column at one time: the
+// pose is evaluated once per distinct time in a chunk, not once per point.
 template <class F>
-std::vector<Eigen::Vector3d> transform_each(const std::vector<Eigen::Vector3d>& points, F&& pose_of) {
+std::vector<Eigen::Vector3d> transform_each(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
+                                            F&& pose_at) {
   std::vector<Eigen::Vector3d> out(points.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = pose_of(i) * points[i];
+    double last = std::numeric_limits<double>::quiet_NaN();
+    SE3 T;
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      if (times[i] != last) T = pose_at(times[i]), last = times[i];
+      out[i] = T * points[i];
+    }
   });
   return out;
 }
@@ -91,13 +155,13 @@ std::vector<Eigen::Vector3d> deskew_imu(const std::vector<Eigen::Vector3d>& poin
                                         double t_origin, double t_ref) {
   // Eq. 10: p(t) = T(t, t0) T(t0, t_i) p_i, both from the motion model.
   const SE3 T_ref_inv = model.delta(t_ref - t_origin).inverse();
-  return transform_each(points, [&](std::size_t i) { return T_ref_inv * model.delta(times[i] - t_origin); });
+  return transform_each(points, times, [&](double t) { return T_ref_inv * model.delta(t - t_origin); });
 }
 
 std::vector<Eigen::Vector3d> deskew_constant_velocity(const std::vector<Eigen::Vector3d>& points,
                                                       const std::vector<double>& times, const Vector6d& xi,
                                                       double t_ref) {
-  return transform_each(points, [&](std::size_t i) { return SE3::exp((times[i] - t_ref) * xi); });
+  return transform_each(points, times, [&](double t) { return SE3::exp((t - t_ref) * xi); });
 }
 
 PointCloud redeskew(const PointCloud& scan_B, const SE3& T_start, double t_start, const SE3& T_end, double t_end,

@@ -23,7 +23,7 @@ LidarInertialOdometry::LidarInertialOdometry(const OdometryConfig& config, const
       T_base_lidar_(T_base_lidar),
       T_base_imu_(T_base_imu),
       map_(config.voxel_size, config.max_range, config.max_points_per_voxel),
-      adaptive_(config.initial_threshold, config.min_motion_th, config.max_range) {}
+      adaptive_(config.initial_threshold, config.min_motion_th, config.max_range, config.min_threshold) {}
 
 void LidarInertialOdometry::initialise(double t_end) {
   // Standstill initialisation: gravity direction (roll, pitch) and gyro bias from the
@@ -39,8 +39,9 @@ void LidarInertialOdometry::initialise(double t_end) {
   const Eigen::Vector3d a_B = T_base_imu_.so3() * a;
   const bool still = w.norm() < config_.standstill_gyro_th && std::abs(a.norm() - config_.gravity) < config_.standstill_acc_th;
   initial_rotation_ = gravity_aligned_rotation(a_B);
-  if (still && config_.estimate_gyro_bias) gyro_bias_ = w;
+  if (still && config_.estimate_gyro_bias) gyro_bias_ = w, bias_sum_ = w * double(n), bias_samples_ = n;
   standstill_at_start_ = still;
+  still_so_far_ = still;
 }
 
 FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const std::vector<ImuSample>& imu) {
@@ -74,6 +75,7 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
     out.keypoints = std::move(keypoints);
     out.imu_used = config_.use_imu && standstill_at_start_;
     poses_.push_back(T0), times_.push_back(t_end);
+    velocity_filter_.reset(T0.translation(), standstill_at_start_ ? 0.01 : 1.0);
     return out;
   }
 
@@ -89,7 +91,11 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
     avg = average_imu(std::vector<ImuSample>(imu_.begin(), imu_.end()), t_prev, t_end, T_base_imu_, gyro_bias_);
     if (avg.valid && avg.max_gap_s <= config_.max_imu_gap_s) {
       out.imu_used = true;
-      model = make_motion_model(avg, T_prev.so3().inverse() * velocity_N_, T_prev.so3(), config_.gravity);
+      const Eigen::Vector3d v0_B = T_prev.so3().inverse() * velocity_N_;
+      model = config_.imu_integration == "samples"
+                  ? make_motion_model_from_samples(std::vector<ImuSample>(imu_.begin(), imu_.end()), t_prev, t_end,
+                                                   T_base_imu_, gyro_bias_, v0_B, T_prev.so3(), config_.gravity)
+                  : make_motion_model(avg, v0_B, T_prev.so3(), config_.gravity);
     } else {
       out.imu_gap = true;
     }
@@ -117,13 +123,38 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
   gp.acc_B = avg.acc_B;
   gp.g_N = Eigen::Vector3d(0, 0, -config_.gravity);
   gp.weight = config_.gravity_weight;
-  const RegistrationResult reg = register_points(keypoints, map_, T_pred, opt, gp);
+  MotionPrior prior;
+  prior.enabled = out.imu_used;
+  prior.T_pred = T_pred;
+  prior.kappa_rotation = config_.prior_kappa_rotation;
+  prior.kappa_translation = config_.prior_kappa_translation;
+  const RegistrationResult reg = register_points(keypoints, map_, T_pred, opt, gp, prior);
 
-  adaptive_.update(T_pred.inverse() * reg.pose);
-  if (dt > 1e-6) {
-    // Base velocity at the scan end: mean over the interval plus half the (averaged) kinematic acceleration.
-    const Eigen::Vector3d a_N = out.imu_used ? Eigen::Vector3d(T_prev.so3() * model.acc_kin_B) : Eigen::Vector3d::Zero();
-    velocity_N_ = (reg.pose.translation() - T_prev.translation()) / dt + 0.5 * a_N * dt;
+  adaptive_.update(T_pred.inverse() * reg.pose, T_prev.inverse() * reg.pose);
+  const SE3 motion = T_prev.inverse() * reg.pose;
+  still_so_far_ = still_so_far_ && out.imu_used && avg.omega_B.norm() < config_.standstill_gyro_th &&
+                  motion.translation().norm() < 0.01 && motion.so3().log().norm() < 1e-3;
+  if (still_so_far_ && config_.estimate_gyro_bias) {
+    // Still standing since the start: the mean rate of every sample so far is the bias.
+    for (const auto& s : imu_)
+      if (s.t > t_prev && s.t <= t_end) bias_sum_ += s.gyro, ++bias_samples_;
+    gyro_bias_ = bias_sum_ / double(bias_samples_);
+  } else if (out.imu_used && config_.gyro_bias_gain > 0.0 && dt > 1e-6) {
+    // The rotation ICP added to the gyro's prediction is, on average, minus the uncorrected gyro
+    // bias times dt: a slow complementary estimate of the bias (the standstill one is noisy and
+    // the bias wanders), without which the motion prior would drift in yaw.
+    const Eigen::Vector3d r_B = (T_pred.so3().inverse() * reg.pose.so3()).log();
+    gyro_bias_ -= config_.gyro_bias_gain * (T_base_imu_.so3().inverse() * r_B) / dt;
+  }
+  if (out.imu_used) {
+    velocity_filter_.predict(T_prev.so3() * model.acc_kin_B, dt, config_.velocity_accel_noise);
+    velocity_filter_.update(reg.pose.translation(), config_.velocity_position_noise);
+    velocity_N_ = velocity_filter_.v;
+  } else if (dt > 1e-6) {
+    // Without IMU (or across a gap): the mean velocity over the interval; the filter restarts from it.
+    velocity_N_ = (reg.pose.translation() - T_prev.translation()) / dt;
+    velocity_filter_.reset(reg.pose.translation(), 0.5);
+    velocity_filter_.v = velocity_N_;
   }
   map_.update(merge, reg.pose);
 

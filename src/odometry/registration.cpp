@@ -1,6 +1,7 @@
 // Point-to-point ICP + gravity term, Gauss-Newton on SE(3) (D4.4 eq. 11-16).
 #include "sylva/odometry/registration.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Cholesky>
@@ -34,7 +35,7 @@ Accumulator linearise(const std::vector<Eigen::Vector3d>& keypoints, const Voxel
       [&](const tbb::blocked_range<std::size_t>& r, Accumulator acc) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           const Eigen::Vector3d p = T * keypoints[i];
-          const auto [m, d] = map.closest_neighbor(p);
+          const auto [m, d] = map.closest_neighbor(p, max_distance);
           if (!(d < max_distance)) continue;
           const Eigen::Vector3d res = p - m;  // eq. 11
           const double r2 = res.squaredNorm();
@@ -55,11 +56,13 @@ Accumulator linearise(const std::vector<Eigen::Vector3d>& keypoints, const Voxel
 }  // namespace
 
 RegistrationResult register_points(const std::vector<Eigen::Vector3d>& keypoints, const VoxelHashMap& map,
-                                   const SE3& initial_guess, const IcpOptions& opt, const GravityPrior& gravity) {
+                                   const SE3& initial_guess, const IcpOptions& opt, const GravityPrior& gravity,
+                                   const MotionPrior& prior) {
   RegistrationResult out;
   out.pose = initial_guess;
   if (keypoints.empty() || map.empty()) return out;
   SE3 T = initial_guess;
+  double w_rot = 0.0, w_trans = 0.0;
   for (int it = 0; it < opt.max_iterations; ++it) {
     const Accumulator acc = linearise(keypoints, map, T, opt.max_correspondence_distance, opt.kernel_scale);
     out.iterations = it + 1;
@@ -80,6 +83,23 @@ RegistrationResult register_points(const std::vector<Eigen::Vector3d>& keypoints
       H.noalias() += wg * J.transpose() * J;
       b.noalias() += wg * J.transpose() * r;
     }
+    if (prior.enabled) {
+      if (it == 0) {
+        w_rot = prior.kappa_rotation * H.bottomRightCorner<3, 3>().trace() / 3.0;
+        w_trans = prior.kappa_translation * H.topLeftCorner<3, 3>().trace() / 3.0;
+      }
+      // Left perturbation T <- exp([rho; phi]) T: R <- exp(phi) R, t <- t + rho + phi x t.
+      const Eigen::Vector3d r_R = (prior.T_pred.so3().inverse() * T.so3()).log();  // ~ r0 + R^T phi
+      const Eigen::Matrix3d J_R = T.rotation().transpose();
+      H.bottomRightCorner<3, 3>().noalias() += w_rot * J_R.transpose() * J_R;
+      b.tail<3>().noalias() += w_rot * J_R.transpose() * r_R;
+      const Eigen::Vector3d r_t = T.translation() - prior.T_pred.translation();
+      Eigen::Matrix<double, 3, 6> J_t;
+      J_t.leftCols<3>().setIdentity();
+      J_t.rightCols<3>() = -hat(T.translation());
+      H.noalias() += w_trans * J_t.transpose() * J_t;
+      b.noalias() += w_trans * J_t.transpose() * r_t;
+    }
     const Vector6d dx = H.ldlt().solve(-b);  // eq. 16
     if (!dx.allFinite()) break;
     T = SE3::exp(dx) * T;
@@ -92,18 +112,23 @@ RegistrationResult register_points(const std::vector<Eigen::Vector3d>& keypoints
   return out;
 }
 
-void AdaptiveThreshold::update(const SE3& dev) {
-  const double theta = dev.so3().log().norm();
-  const double model_error = dev.translation().norm() + 2.0 * max_range_ * std::sin(0.5 * theta);
-  if (model_error > min_motion_th_) {
-    model_sse_ += model_error * model_error;
-    ++num_samples_;
-  }
+namespace {
+double model_error(const SE3& T, double max_range) {
+  const double theta = T.so3().log().norm();
+  return T.translation().norm() + 2.0 * max_range * std::sin(0.5 * theta);
+}
+}  // namespace
+
+void AdaptiveThreshold::update(const SE3& dev, const SE3& motion) {
+  if (model_error(motion, max_range_) <= min_motion_th_) return;
+  const double e = model_error(dev, max_range_);
+  model_sse_ += e * e;
+  ++num_samples_;
 }
 
 double AdaptiveThreshold::threshold() const {
   if (num_samples_ < 1) return initial_threshold_;
-  return std::sqrt(model_sse_ / double(num_samples_));
+  return std::max(min_threshold_, std::sqrt(model_sse_ / double(num_samples_)));
 }
 
 }  // namespace sylva::odometry

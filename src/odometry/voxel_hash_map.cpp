@@ -115,10 +115,11 @@ std::vector<Eigen::Vector3d> VoxelHashMap::point_cloud() const {
   return out;
 }
 
-std::pair<Eigen::Vector3d, double> VoxelHashMap::closest_neighbor(const Eigen::Vector3d& q) const {
+std::pair<Eigen::Vector3d, double> VoxelHashMap::closest_neighbor(const Eigen::Vector3d& q, double max_distance) const {
   const Eigen::Vector3i c = voxel_of(q, voxel_size_);
   Eigen::Vector3d best = Eigen::Vector3d::Zero();
-  double best_d2 = std::numeric_limits<double>::infinity();
+  double best_d2 = max_distance * max_distance;
+  bool found = false;
   // The query's own voxel first, then the 26 around it; a neighbour whose cube is farther
   // than the best point so far cannot hold a closer one and is skipped before its lookup.
   // Same answer as scanning all 27, a fraction of the work once a close point is found.
@@ -137,7 +138,7 @@ std::pair<Eigen::Vector3d, double> VoxelHashMap::closest_neighbor(const Eigen::V
     const Eigen::Vector3d* block = &points_[std::size_t(v) * cap_];
     for (std::uint16_t k = 0; k < counts_[v]; ++k) {
       const double d2 = (block[k] - q).squaredNorm();
-      if (d2 < best_d2) best_d2 = d2, best = block[k];
+      if (d2 < best_d2) best_d2 = d2, best = block[k], found = true;
     }
   };
   visit(0, 0, 0);
@@ -145,7 +146,7 @@ std::pair<Eigen::Vector3d, double> VoxelHashMap::closest_neighbor(const Eigen::V
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz)
         if (dx || dy || dz) visit(dx, dy, dz);
-  return {best, std::sqrt(best_d2)};
+  return {best, found ? std::sqrt(best_d2) : std::numeric_limits<double>::infinity()};
 }
 
 }  // namespace sylva::odometry

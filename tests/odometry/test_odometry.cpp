@@ -12,6 +12,7 @@
 #include "sylva/odometry/odometry.hpp"
 #include "sylva/odometry/preprocessing.hpp"
 #include "sylva/odometry/registration.hpp"
+#include "sylva/odometry/velocity_filter.hpp"
 #include "sylva/odometry/voxel_hash_map.hpp"
 #include "sylva/sim/imu.hpp"
 #include "sylva/sim/lidar.hpp"
@@ -170,6 +171,134 @@ TEST(Deskew, RotatingScanImuModelIsExact) {
   EXPECT_LT(max_cv, 1e-6);
   EXPECT_LT(max_re, 1e-6);
   EXPECT_LT(redeskew(scan, pose(t0), t0, pose(t0 + period), t0 + period, 5.0, 20.0).size(), scan.size());
+}
+
+// A gait-like sway: the yaw rate swings within one sweep, so one mean rate per scan (D4.4 §2.2.1)
+// mis-deskews the middle of the scan while integrating every sample follows it.
+TEST(Deskew, SampleIntegrationFollowsAVaryingRate) {
+  const double t0 = 5.0, period = 0.1, A = 0.02, f = 9.0;  // 0.02 rad sway at 9 Hz
+  const SE3 T_base_imu(rpy(0.0, 0.0, 0.3), Vector3d(0.05, 0.02, 0.25));
+  const Vector3d v(1.2, 0.0, 0.0);
+  auto yaw = [&](double t) { return A * std::sin(2 * M_PI * f * (t - t0)); };
+  auto pose = [&](double t) { return SE3(SO3::exp(Vector3d(0, 0, yaw(t))), v * (t - t0)); };
+  std::vector<ImuSample> imu;
+  const Eigen::Matrix3d R_SB = T_base_imu.rotation().transpose();
+  const Vector3d r = T_base_imu.translation();
+  for (double t = t0; t <= t0 + period + 1e-9; t += 0.0025) {
+    const double w = A * 2 * M_PI * f * std::cos(2 * M_PI * f * (t - t0));
+    const double w_dot = -A * std::pow(2 * M_PI * f, 2) * std::sin(2 * M_PI * f * (t - t0));
+    const Vector3d wB(0, 0, w), wdB(0, 0, w_dot);
+    // Specific force at the IMU: lever-arm acceleration minus gravity, in the IMU frame.
+    const Vector3d a_imu_B = wdB.cross(r) + wB.cross(wB.cross(r));
+    const Vector3d g_B = pose(t).so3().inverse() * Vector3d(0, 0, -9.81);
+    ImuSample s;
+    s.t = t;
+    s.gyro = R_SB * wB;
+    s.acc = R_SB * (a_imu_B - g_B);
+    imu.push_back(s);
+  }
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-20, 20);
+  std::vector<Vector3d> meas, expect;
+  std::vector<double> times;
+  for (int i = 0; i < 2000; ++i) {
+    const Vector3d p(u(rng), u(rng), 0.2 * u(rng));
+    const double ti = t0 + period * i / 1999.0;
+    times.push_back(ti);
+    meas.push_back(pose(ti).inverse() * p);
+    expect.push_back(pose(t0 + period).inverse() * p);
+  }
+  const Vector3d v0_B = v;  // yaw(t0) = 0
+  const ImuMotionModel avg_model =
+      make_motion_model(average_imu(imu, t0, t0 + period, T_base_imu), v0_B, pose(t0).so3());
+  const ImuMotionModel smp_model =
+      make_motion_model_from_samples(imu, t0, t0 + period, T_base_imu, Vector3d::Zero(), v0_B, pose(t0).so3());
+  ASSERT_FALSE(smp_model.knots.empty());
+  auto max_error = [&](const ImuMotionModel& m) {
+    const auto out = deskew_imu(meas, times, m, t0, t0 + period);
+    double e = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) e = std::max(e, (out[i] - expect[i]).norm());
+    return e;
+  };
+  const double e_avg = max_error(avg_model), e_smp = max_error(smp_model);
+  std::printf("[ deskew   ] max error: mean rate %.4f m, every sample %.4f m\n", e_avg, e_smp);
+  EXPECT_GT(e_avg, 0.2);    // tens of centimetres at 20-30 m
+  EXPECT_LT(e_smp, 0.01);   // trapezoid at 400 Hz
+  // The end of the interval: the integrated model lands on the true relative pose.
+  const SE3 E = (pose(t0).inverse() * pose(t0 + period)).inverse() * smp_model.delta(period);
+  EXPECT_LT(E.so3().log().norm(), 2e-3);
+  EXPECT_LT(E.translation().norm(), 2e-3);
+}
+
+// Constant acceleration, positions with 1 cm noise: the filter's velocity is far closer to the
+// truth than the finite difference of two positions (what the odometry used before).
+TEST(VelocityFilter, SmoothsNoisyPositionsWithTheAcceleration) {
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n(0.0, 0.01);
+  const Vector3d a(0.5, -0.2, 0.1), v0(1.0, 0.0, 0.0);
+  const double dt = 0.1;
+  VelocityFilter f;
+  f.reset(Vector3d::Zero(), 0.01);
+  f.v = v0;
+  Vector3d prev_meas = Vector3d::Zero();
+  double err_f = 0, err_d = 0;
+  int count = 0;
+  for (int k = 1; k <= 200; ++k) {
+    const double t = k * dt;
+    const Vector3d p = v0 * t + 0.5 * a * t * t, v = v0 + a * t;
+    const Vector3d meas = p + Vector3d(n(rng), n(rng), n(rng));
+    f.predict(a, dt, 0.05);
+    f.update(meas, 0.01);
+    if (k > 20) {
+      err_f += (f.v - v).squaredNorm();
+      err_d += ((meas - prev_meas) / dt + 0.5 * a * dt - v).squaredNorm();
+      ++count;
+    }
+    prev_meas = meas;
+  }
+  err_f = std::sqrt(err_f / count), err_d = std::sqrt(err_d / count);
+  EXPECT_LT(err_f, 0.03);
+  EXPECT_GT(err_d, 0.15);  // sqrt(2) * 0.01 / 0.1 * sqrt(3) axes
+}
+
+// Two parallel walls leave roll free: the IMU prior holds the predicted roll there, and with
+// kappa = 0 the result is plain ICP.
+TEST(Registration, MotionPriorHoldsWhatIcpCannotSee) {
+  std::mt19937 rng(12);
+  VoxelHashMap map(0.5, 100.0, 20);
+  map.add_points(two_walls(rng, 3.0, 25.0, 12.0, 60000));
+  const auto scan = double_downsample(two_walls(rng, 3.0, 8.0, 3.0, 20000), 0.5).second;
+  const SE3 truth;  // level, at the origin
+  const SE3 guess(rpy(2.0 * kDeg, 0, 0), Vector3d(0.1, 0, 0));
+  IcpOptions opt;
+  opt.max_correspondence_distance = 1.0;
+  opt.kernel_scale = 0.3;
+  MotionPrior prior;
+  prior.enabled = true;
+  prior.T_pred = SE3(rpy(0.5 * kDeg, 0, 0), Vector3d(0.1, 0, 0));  // the IMU says: 0.5 deg roll
+  prior.kappa_rotation = 10.0;
+  prior.kappa_translation = 0.0;
+  const auto with = register_points(scan, map, guess, opt, {}, prior);
+  EXPECT_NEAR(roll_of(with.pose.so3()), 0.5 * kDeg, 0.05 * kDeg);
+  EXPECT_LT(std::abs(with.pose.translation().x()), 0.01);  // x is ICP's: walls registered
+  prior.kappa_rotation = 0.0;
+  const auto plain = register_points(scan, map, guess, opt, {}, prior);
+  EXPECT_EQ(plain.pose.matrix(), register_points(scan, map, guess, opt).pose.matrix());
+  // A strong translation prior pulls x towards the prediction (1 / (1 + kappa) of the way to ICP).
+  prior.kappa_translation = 9.0;
+  const auto pulled = register_points(scan, map, guess, opt, {}, prior);
+  EXPECT_NEAR(pulled.pose.translation().x(), 0.09, 0.02);
+}
+
+TEST(AdaptiveThreshold, CountsMovingScansAndKeepsAFloor) {
+  AdaptiveThreshold th(2.0, 0.1, 60.0, 0.05);
+  EXPECT_EQ(th.threshold(), 2.0);
+  th.update(SE3(SO3(), Vector3d(0.01, 0, 0)), SE3(SO3(), Vector3d(0.05, 0, 0)));  // standing: ignored
+  EXPECT_EQ(th.threshold(), 2.0);
+  th.update(SE3(SO3(), Vector3d(0.02, 0, 0)), SE3(SO3(), Vector3d(0.12, 0, 0)));  // moving, good prediction
+  EXPECT_DOUBLE_EQ(th.threshold(), 0.05);                                        // floor
+  th.update(SE3(SO3(), Vector3d(0.2, 0, 0)), SE3(SO3(), Vector3d(0.12, 0, 0)));
+  EXPECT_NEAR(th.threshold(), std::sqrt((0.02 * 0.02 + 0.2 * 0.2) / 2), 1e-12);
 }
 
 TEST(Registration, RecoversKnownTransform) {
@@ -344,7 +473,7 @@ EndToEnd::Data* EndToEnd::data_ = nullptr;
 
 TEST_F(EndToEnd, WithImu) {
   double len = 0;
-  EXPECT_LT(run(true, &len), 0.3);
+  EXPECT_LT(run(true, &len), 0.1);
   EXPECT_GT(len, 4.0);
 }
 

@@ -1,22 +1,24 @@
 #pragma once
 // Odometry settings (D4.4 §2), KISS-ICP defaults; one plain struct with a visit() for YAML.
+#include <string>
+
 namespace sylva::odometry {
 
 struct OdometryConfig {
-  // Local map and downsampling (D4.4 §2.2.2). 0.5 m suits 10 Hz forest scans
-  // (KISS-ICP's max_range / 100 is too coarse under canopy).
-  // 1.0 m: on backpack-forest (60 and 300 frames) as accurate as 0.5 m at half the time
-  // (docs/RESULTS.md); KISS-ICP uses max_range / 100.
-  double voxel_size = 1.0;
+  // Local map and downsampling (D4.4 §2.2.2). 1.3 m: on 600-frame backpack-forest and ugv-trail
+  // runs as accurate as 1.0 m (ATE within 2 mm) at 25 % fewer keypoints (docs/RESULTS.md);
+  // KISS-ICP uses max_range / 100.
+  double voxel_size = 1.3;
   int max_points_per_voxel = 20;
   double min_range = 0.5;   // m, in the LiDAR frame
   double max_range = 60.0;  // m, range filter and map pruning radius
   // Adaptive correspondence threshold (KISS-ICP).
   double initial_threshold = 2.0;
   double min_motion_th = 0.1;
+  double min_threshold = 0.1;  // m, floor of sigma (AdaptiveThreshold)
   // Gauss-Newton (eq. 16).
   int max_num_iterations = 500;
-  double convergence_criterion = 1e-4;
+  double convergence_criterion = 5e-4;  // KISS-ICP: 1e-4; with the IMU prior 5e-4 halves the iterations, same poses to 1 mm
   bool deskew = true;
   // IMU: motion model prediction and deskew (eq. 1-10), gravity term (eq. 13-15).
   // use_imu = false is plain LiDAR odometry: constant velocity, no gravity term.
@@ -30,6 +32,17 @@ struct OdometryConfig {
   // Eq. 13 assumes the accelerometer measures gravity only; the term is skipped for a scan whose
   // motion-model kinematic acceleration |a_*| (eq. 1, predicted orientation) exceeds this.
   double gravity_max_kinematic_acc = 0.1;
+  // "average": one mean rate and acceleration per scan (D4.4 §2.2.1 as written); "samples": every
+  // IMU sample integrated (make_motion_model_from_samples) for the prediction and the deskew.
+  std::string imu_integration = "samples";
+  // MotionPrior (registration.hpp): ICP corrects 1 / (1 + kappa) of a disagreement with the IMU
+  // prediction per scan; 0 = D4.4 as written (the IMU only predicts and deskews).
+  double prior_kappa_rotation = 10.0;
+  double prior_kappa_translation = 0.0;
+  double gyro_bias_gain = 0.05;  // per scan, online gyro bias from the ICP corrections (0: off)
+  // VelocityFilter (velocity_filter.hpp): unmodelled acceleration and ICP position noise.
+  double velocity_accel_noise = 0.3;    // m/s^2/sqrt(Hz)
+  double velocity_position_noise = 0.01;  // m
   double max_imu_gap_s = 0.05;     // a larger gap between samples falls back to constant velocity
   // Standstill initialisation: roll/pitch from the mean specific force, gyro bias from the mean rate.
   bool estimate_gyro_bias = true;
@@ -40,11 +53,14 @@ struct OdometryConfig {
   void visit(V& v) {
     v("voxel_size", voxel_size); v("max_points_per_voxel", max_points_per_voxel);
     v("min_range", min_range); v("max_range", max_range);
-    v("initial_threshold", initial_threshold); v("min_motion_th", min_motion_th);
+    v("initial_threshold", initial_threshold); v("min_motion_th", min_motion_th); v("min_threshold", min_threshold);
     v("max_num_iterations", max_num_iterations); v("convergence_criterion", convergence_criterion);
     v("deskew", deskew); v("use_imu", use_imu); v("gravity_regularisation", gravity_regularisation);
     v("gravity", gravity); v("gravity_weight", gravity_weight);
-    v("gravity_max_kinematic_acc", gravity_max_kinematic_acc); v("max_imu_gap_s", max_imu_gap_s); v("estimate_gyro_bias", estimate_gyro_bias);
+    v("gravity_max_kinematic_acc", gravity_max_kinematic_acc); v("imu_integration", imu_integration); v("prior_kappa_rotation", prior_kappa_rotation);
+    v("prior_kappa_translation", prior_kappa_translation);
+    v("gyro_bias_gain", gyro_bias_gain); v("velocity_accel_noise", velocity_accel_noise);
+    v("velocity_position_noise", velocity_position_noise); v("max_imu_gap_s", max_imu_gap_s); v("estimate_gyro_bias", estimate_gyro_bias);
     v("standstill_gyro_th", standstill_gyro_th); v("standstill_acc_th", standstill_acc_th);
   }
 };

@@ -32,10 +32,19 @@ ImuAverage average_imu(const std::vector<ImuSample>& samples, double t0, double 
 
 // Eq. 7 with constant kinematic acceleration and angular rate in the base frame at the origin
 // time: T(0, dt) = [exp(omega dt), v0 dt + 1/2 a dt^2] (the base at dt seen from the base at 0).
+// With `knots` (make_motion_model_from_samples), delta() follows the integrated samples instead:
+// piecewise constant rate and kinematic acceleration between samples.
 struct ImuMotionModel {
   Eigen::Vector3d v0_B = Eigen::Vector3d::Zero();     // base velocity at the origin time, base frame
-  Eigen::Vector3d acc_kin_B = Eigen::Vector3d::Zero();  // a_* (eq. 1: a_* = a + g^B)
+  Eigen::Vector3d acc_kin_B = Eigen::Vector3d::Zero();  // a_* (eq. 1: a_* = a + g^B), mean over the interval
   Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();
+  struct Knot {
+    double dt;                  // since the origin time
+    SE3 T;                      // base at dt seen from the base at 0
+    Eigen::Vector3d v;          // velocity at dt, origin frame
+    Eigen::Vector3d omega, acc; // rate (body) and kinematic acceleration (origin frame) until the next knot
+  };
+  std::vector<Knot> knots;      // ascending dt, knots[0].dt = 0
   SE3 delta(double dt) const;
 };
 
@@ -43,6 +52,14 @@ struct ImuMotionModel {
 // orientation at the origin time t0 of the average.
 ImuMotionModel make_motion_model(const ImuAverage& imu, const Eigen::Vector3d& v0_B, const SO3& R_NB,
                                  double gravity = 9.81);
+
+// Integrates every sample in [t0, t1] (bias-corrected rate, lever-arm-compensated specific force
+// as eq. 4-5, gravity from R_NB at t0 rotated along) instead of averaging them: a backpack's gait
+// turns the sensor by ~0.2 deg within one sweep and back, which a constant rate cannot follow
+// (measured: 7 cm deskew error at 20 m, docs/RESULTS.md). acc_kin_B and omega_B are the means.
+ImuMotionModel make_motion_model_from_samples(const std::vector<ImuSample>& samples, double t0, double t1,
+                                              const SE3& T_base_imu, const Eigen::Vector3d& gyro_bias,
+                                              const Eigen::Vector3d& v0_B, const SO3& R_NB, double gravity = 9.81);
 
 // Deskews every point to t_ref (eq. 10): p(t_ref) = T(t_ref, t_i) p_i with
 // T(t_ref, t_i) = delta(t_ref - t_origin)^-1 delta(t_i - t_origin). times are absolute seconds.

@@ -13,6 +13,7 @@
 #include "sylva/core/point_cloud.hpp"
 #include "sylva/odometry/config.hpp"
 #include "sylva/odometry/registration.hpp"
+#include "sylva/odometry/velocity_filter.hpp"
 #include "sylva/odometry/voxel_hash_map.hpp"
 
 namespace sylva::odometry {
@@ -65,8 +66,12 @@ class LidarInertialOdometry {
   bool initialised_ = false;
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_N_ = Eigen::Vector3d::Zero();  // base velocity at the last scan end
+  VelocityFilter velocity_filter_;                          // with IMU: velocity_N_ from here
   SO3 initial_rotation_;
   bool standstill_at_start_ = false;
+  bool still_so_far_ = false;  // standing still since the first scan: the bias is the mean rate
+  Eigen::Vector3d bias_sum_ = Eigen::Vector3d::Zero();
+  std::size_t bias_samples_ = 0;
 };
 
 // Roll and pitch (yaw 0) so that R a_mean = -g^N, i.e. R maps the mean specific force to +z.

@@ -9,6 +9,7 @@
 // probed voxel and made a 1 M-point map 5x slower (docs/RESULTS.md).
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -51,8 +52,10 @@ class VoxelHashMap {
   // All map points (deterministic for a given insertion history).
   std::vector<Eigen::Vector3d> point_cloud() const;
 
-  // Nearest map point among the 27 voxels around q, and its distance (infinity if none).
-  std::pair<Eigen::Vector3d, double> closest_neighbor(const Eigen::Vector3d& q) const;
+  // Nearest map point among the 27 voxels around q, and its distance (infinity if none). Only
+  // points closer than max_distance count: voxels farther than it are not even looked up.
+  std::pair<Eigen::Vector3d, double> closest_neighbor(
+      const Eigen::Vector3d& q, double max_distance = std::numeric_limits<double>::infinity()) const;
 
  private:
   double voxel_size_, max_distance_;
