@@ -189,6 +189,7 @@ int main(int argc, char** argv) {
   odometry->add_option("INPUT", od.input, "sylva sequence, KITTI sequence directory or ROS 2 bag (.mcap, rosbag2 dir)")->required();
   odometry->add_option("--out", od.out, "Output directory")->required();
   odometry->add_flag("--no-imu", od.no_imu, "Plain LiDAR odometry: constant-velocity prediction, no gravity term");
+  odometry->add_option("--frames", od.max_frames, "Process only the first N scans (0: all)");
   odometry->add_option("--config", od.config, "YAML file overriding the odometry defaults");
   odometry->add_option("--lidar-topic", od.lidar_topic, "Bag: PointCloud2 topic (default: the only one)");
   odometry->add_option("--imu-topic", od.imu_topic, "Bag: Imu topic (default: the only one)");
