@@ -46,6 +46,10 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn)
 # libtorch 1.13 (Debian libtorch-dev, CPU): the traversability network (issue 5), src/learning only.
 find_package(Torch REQUIRED CONFIG PATHS /usr/lib/x86_64-linux-gnu/cmake/Torch)
 
+# Debian's FindOpenVDB.cmake sets BUILD_SHARED_LIBS ON as a side effect; sylva's module
+# libraries are static (one self-contained binary, link order as declared).
+set(BUILD_SHARED_LIBS OFF)
+
 add_subdirectory(src/core)
 add_subdirectory(src/io)
 add_subdirectory(src/sim)

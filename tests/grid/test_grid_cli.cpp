@@ -39,7 +39,9 @@ TEST(GridCli, WritesLayersAndReport) {
     for (const char* f : {"layers/merged.npy", "layers/merged.png", "layers/obstacle.npy", "layers/ground.npy",
                           "layers/slope_elevation.npy", "map/merged.npy", "map/evaluation.png"})
       EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
-    if (semantics == std::string("camera")) EXPECT_GT(r["fusion"]["projected_points"].get<int>(), 1000);
+    if (semantics == std::string("camera")) {
+      EXPECT_GT(r["fusion"]["projected_points"].get<int>(), 1000);
+    }
   }
   // Errors: one line, exit 1 for a runtime error, 2 for usage.
   EXPECT_EQ(run_sylva("grid " + dir.file("nothing") + " --out " + dir.file("x"), dir), 1);
