@@ -17,6 +17,7 @@
 #include "fuse_command.hpp"
 #include "map_command.hpp"
 #include "odometry_command.hpp"
+#include "run_command.hpp"
 #include "sylva/eval/trajectory_metrics.hpp"
 #include "sylva/io/cloud_io.hpp"
 #include "sylva/io/info.hpp"
@@ -204,6 +205,25 @@ int main(int argc, char** argv) {
   map->add_option("--config", mp.config, "YAML file overriding the map defaults (voxel_size, max_range, ...)");
   map->add_option("--frames", mp.frames, "Map only the first N scans")->check(CLI::NonNegativeNumber);
 
+  sylva::app::RunArgs rn;
+  CLI::App* run = app.add_subcommand(
+      "run", "The full system (D4.4 Fig. 2) on threads: odometry, traversability, VDB map, grid + report.json");
+  run->add_option("INPUT", rn.input, "sylva sequence, KITTI sequence directory or ROS 2 bag (.mcap, rosbag2 dir)")->required();
+  run->add_option("--out", rn.out, "Output directory")->required();
+  run->add_option("--poses", rn.poses, "odometry (sylva's LIO) or gt (the simulator's)")
+      ->check(CLI::IsMember({"odometry", "gt"}))
+      ->capture_default_str();
+  run->add_option("--scores", rn.scores, "model (the traversability network) or labels (the simulator's classes)")
+      ->check(CLI::IsMember({"model", "labels"}))
+      ->capture_default_str();
+  run->add_option("--model", rn.model, "Trained model (default: models/traversability.pt)");
+  run->add_flag("--no-grid", rn.no_grid, "Skip the semantic grid (Overcoming Nature)");
+  run->add_option("--config", rn.config, "YAML file with odometry:, map: and grid: sections overriding the defaults");
+  run->add_option("--frames", rn.max_frames, "Process only the first N scans (0: all)");
+  run->add_option("--queue", rn.queue_capacity, "Frames each queue between stages holds at most")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
   sylva::app::TrainArgs tr;
   CLI::App* train = app.add_subcommand("train", "Train the sparse traversability network (D4.4 §3): model.pt + log.csv");
   train->add_option("--train", tr.train, "Training sylva sequences");
@@ -288,7 +308,7 @@ int main(int argc, char** argv) {
   }
 
   if (app.get_subcommands().empty()) {
-    std::cerr << "sylva: error: a command is required: info, convert, simulate, odometry, map or eval (run 'sylva --help')\n";
+    std::cerr << "sylva: error: a command is required: info, convert, simulate, odometry, map, train, classify, fuse, grid, run or eval (run 'sylva --help')\n";
     return 2;
   }
   try {
@@ -314,6 +334,10 @@ int main(int argc, char** argv) {
     if (*grid) {
       gr.progress = !quiet && (progress || isatty(2));
       return sylva::app::run_grid(gr);
+    }
+    if (*run) {
+      rn.progress = !quiet && (progress || isatty(2));
+      return sylva::app::run_run(rn);
     }
     if (*odometry) {
       od.progress = !quiet && (progress || isatty(2));

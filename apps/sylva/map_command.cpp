@@ -11,6 +11,7 @@
 
 #include "report_util.hpp"
 #include "scan_poses.hpp"
+#include "voxel_votes.hpp"
 #include "sylva/core/config.hpp"
 #include "sylva/core/error.hpp"
 #include "sylva/core/file_util.hpp"
@@ -26,20 +27,6 @@
 namespace sylva::app {
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-namespace {
-
-// Ground truth of a voxel: how many labelled points of a traversable / non-traversable class
-// fell into it over the whole sequence (the simulator's labels).
-struct LabelVotes {
-  std::uint32_t traversable = 0, other = 0;
-};
-std::uint64_t pack(const Eigen::Vector3i& k) {
-  auto u = [](int v) { return std::uint64_t(std::uint32_t(v + (1 << 20)) & 0x1FFFFF); };
-  return (u(k.x()) << 42) | (u(k.y()) << 21) | u(k.z());
-}
-
-}  // namespace
 
 int run_map(const MapArgs& args) {
   using clock = std::chrono::steady_clock;
@@ -62,7 +49,7 @@ int run_map(const MapArgs& args) {
   if (ec) throw Error("cannot create output directory: " + ec.message(), args.out);
 
   map::VdbMap vdb(config);
-  std::unordered_map<std::uint64_t, LabelVotes> votes;
+  VoxelLabelVotes votes;
   std::vector<double> t_mapping, t_total;
   std::size_t points = 0, labelled_scans = 0;
   for (std::size_t k = 0; k < frames; ++k) {
@@ -80,12 +67,7 @@ int run_map(const MapArgs& args) {
     t_mapping.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
     t_total.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
     points += w.points.size();
-    for (std::size_t i = 0; i < w.labels.size(); ++i) {
-      const auto s = map::class_score(w.labels[i]);
-      if (!s || (w.points[i] - w.origin).norm() > config.max_range) continue;
-      LabelVotes& v = votes[pack(vdb.key(w.points[i]))];
-      (*s > 0.5 ? v.traversable : v.other) += 1;
-    }
+    votes.add(vdb, w.points, w.labels, w.origin, config.max_range);
     if (args.progress) std::fprintf(stderr, "\rmap: frame %zu/%zu", k + 1, frames);
   }
   if (args.progress) std::fprintf(stderr, "\n");
@@ -93,14 +75,8 @@ int run_map(const MapArgs& args) {
   // Voxel traversability accuracy: occupied voxels with fused scores, thresholded at p > 0.5
   // (§4.1), against the majority of the labelled points that fell into them.
   const std::vector<map::OccupiedVoxel> occupied = vdb.occupied_voxels();
-  std::size_t evaluated = 0, correct = 0, traversable = 0;
-  for (const map::OccupiedVoxel& v : occupied) {
-    traversable += v.p_traversability > 0.5f;
-    const auto it = votes.find(pack(v.key));
-    if (it == votes.end() || !vdb.traversability_probability(v.center)) continue;
-    ++evaluated;
-    correct += (v.p_traversability > 0.5f) == (it->second.traversable > it->second.other);
-  }
+  const VoxelAccuracy acc = votes.evaluate(vdb, occupied);
+  const std::size_t evaluated = acc.evaluated, traversable = acc.traversable;
   vdb.save((fs::path(args.out) / "map.vdb").string());
   io::write_ply((fs::path(args.out) / "map.ply").string(), map::classified_cloud(vdb));
   const double wall_s = std::chrono::duration<double>(clock::now() - t_begin).count();
@@ -121,7 +97,7 @@ int run_map(const MapArgs& args) {
                    {"max_range_m", config.max_range},
                    {"points", points}};
   if (labelled_scans > 0) {
-    report["map"]["voxel_traversability_accuracy"] = evaluated ? double(correct) / double(evaluated) : 0.0;
+    report["map"]["voxel_traversability_accuracy"] = acc.accuracy();
     report["map"]["voxels_evaluated"] = evaluated;
     report["map"]["traversability_input"] = "ground-truth class scores";
   }

@@ -21,75 +21,12 @@
 #include "sylva/odometry/odometry.hpp"
 #include "sylva/ros/result_bag.hpp"
 #include "sylva/ros/sequence_bag.hpp"
+#include "lidar_input.hpp"
 #include "report_util.hpp"
 
 namespace sylva::app {
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-namespace {
-
-// What the odometry needs of a recording, whatever its format.
-// New readers (bags, pcap) add a branch to open_input that fills `frames` and `load_scan`.
-struct Input {
-  std::size_t frames = 0;
-  std::function<PointCloud(std::size_t)> load_scan;  // scan k with `stamp` set, in order
-  double period = 0.1;
-  std::vector<ImuSample> imu;
-  SE3 T_base_lidar, T_base_imu;
-  std::string gt;                  // TUM ground truth at scan ends, if any
-};
-
-Input open_input(const OdometryArgs& args) {
-  const std::string& path = args.input;
-  Input in;
-  const io::FileKind kind = io::detect_kind(path);
-  if (kind == io::FileKind::SylvaSequence) {
-    const io::SequenceMeta meta = io::read_sequence_meta(path);
-    in.frames = std::size_t(meta.frames);
-    in.load_scan = [path](std::size_t k) { return io::read_sequence_scan(path, int(k)).cloud; };
-    in.period = 1.0 / meta.lidar.rate_hz;
-    in.T_base_lidar = io::from_pose_array(meta.lidar.T_base_lidar);
-    in.T_base_imu = io::from_pose_array(meta.imu.T_base_imu);
-    const fs::path imu = fs::path(path) / "imu.csv";
-    if (fs::exists(imu)) in.imu = io::read_imu_csv(imu.string());
-    const fs::path gt = fs::path(path) / "gt" / "poses_scan_end.tum";
-    if (fs::exists(gt)) in.gt = gt.string();
-  } else if (kind == io::FileKind::KittiSequence) {
-    // KITTI: no IMU, no per-point time (scans are already deskewed by the dataset's tools).
-    std::vector<std::string> scans;
-    for (const auto& e : fs::directory_iterator(fs::path(path) / "velodyne"))
-      if (e.path().extension() == ".bin") scans.push_back(e.path().string());
-    std::sort(scans.begin(), scans.end());
-    std::vector<double> stamps;
-    const fs::path times = fs::path(path) / "times.txt";
-    if (fs::exists(times)) stamps = io::read_kitti_times(times.string());
-    in.frames = scans.size();
-    in.load_scan = [scans, stamps, period = in.period](std::size_t k) {
-      PointCloud c = io::read_kitti_bin(scans[k]).cloud;
-      c.stamp = k < stamps.size() ? stamps[k] : double(k) * period;
-      return c;
-    };
-  } else if (kind == io::FileKind::Mcap || kind == io::FileKind::Rosbag2) {
-    // A ROS 2 bag: PointCloud2 scans, Imu samples and /tf_static extrinsics (sylva_ros).
-    auto frames = std::make_shared<const ros::BagFrames>(ros::read_bag_frames(path, args.lidar_topic, args.imu_topic));
-    for (const auto& note : frames->notes) std::fprintf(stderr, "sylva: note: %s\n", note.c_str());
-    in.frames = frames->scan_messages.size();
-    in.load_scan = [frames](std::size_t k) { return ros::decode_scan(*frames, k); };
-    if (in.frames > 1) in.period = (frames->scan_stamps.back() - frames->scan_stamps.front()) / double(in.frames - 1);
-    in.imu = frames->imu;
-    in.T_base_lidar = frames->T_base_lidar;
-    in.T_base_imu = frames->T_base_imu;
-  } else {
-    throw Error(std::string("odometry reads a sylva sequence, a KITTI sequence directory or a ROS 2 bag, not a ") +
-                    io::to_string(kind),
-                path);
-  }
-  if (in.frames == 0) throw Error("the sequence holds no scans", path);
-  return in;
-}
-
-}  // namespace
 
 int run_odometry(const OdometryArgs& args) {
   using clock = std::chrono::steady_clock;
@@ -102,7 +39,7 @@ int run_odometry(const OdometryArgs& args) {
     if (k != io::FileKind::Mcap && k != io::FileKind::Rosbag2)
       throw Error("--lidar-topic and --imu-topic apply to ROS 2 bags only", args.input);
   }
-  Input in = open_input(args);
+  LidarInput in = open_lidar_input(args.input, args.lidar_topic, args.imu_topic, "odometry");
   if (args.max_frames > 0) in.frames = std::min(in.frames, args.max_frames);
   if (in.imu.empty()) config.use_imu = false;
   std::error_code ec;
@@ -162,18 +99,7 @@ int run_odometry(const OdometryArgs& args) {
                    {"local_map_voxels", lio.local_map().num_voxels()},
                    {"local_map_points", lio.local_map().num_points()}};
   if (!in.gt.empty()) {
-    const io::Trajectory gt = io::read_tum(in.gt);
-    eval::MetricsOptions opt;
-    opt.align = eval::Alignment::SE3;
-    const eval::TrajectoryMetrics m = eval::evaluate(gt, est, opt);
-    const json j = eval::to_json(m);
-    report["odometry"] = {{"ate_rmse_m", j["ate_rmse_m"]},
-                          {"rpe_percent", j["rpe_percent"]},
-                          {"rpe_percent_by_length", j["rpe_percent_by_length"]},
-                          {"path_length_m", j["path_length_m"]},
-                          {"rpe_delta_m", j["rpe_delta_m"]},
-                          {"rpe", j["rpe"]},
-                          {"ate", j["ate"]}};
+    report["odometry"] = odometry_metrics_block(io::read_tum(in.gt), est);
   }
   report["peak_rss_mb"] = peak_rss_mb();
   write_file_atomic((fs::path(args.out) / "frames.csv").string(), frames_csv);
