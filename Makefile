@@ -20,7 +20,8 @@ build: configure
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-# Until the simulator lands (issue 3), the demo shows what sylva reads on real recordings.
+# Simulates a backpack-forest sequence and runs the full system on it (sylva run), then shows what
+# sylva reads on real recordings (scripts/demo.sh; DEMO_FRAMES=N for another length).
 demo: build
 	@bash scripts/demo.sh $(BUILD_DIR)/sylva $(DATA)
 

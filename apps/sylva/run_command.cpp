@@ -165,7 +165,7 @@ int run_run(const RunArgs& args) {
   learning::Metrics class_metrics;
   bool class_metrics_used = false;
   io::Trajectory est;
-  std::vector<double> t_read, t_odometry, t_redeskew, t_classification, t_mapping, t_grid, t_total;
+  std::vector<double> t_evaluation, t_read, t_odometry, t_redeskew, t_classification, t_mapping, t_grid, t_total;
   std::size_t labelled_scans = 0, points = 0, processed = 0;
 
   pipeline::BoundedQueue<Frame> to_classify(args.queue_capacity), to_map(args.queue_capacity);
@@ -264,9 +264,11 @@ int run_run(const RunArgs& args) {
       for (std::size_t i = 0; i < world.size(); ++i) world[i] = T_world_lidar * f->cloud_L.xyz[i];
       const Eigen::Vector3d origin = T_world_lidar.translation();
       vdb.integrate(world, origin, f->logits);
-      if (f->cloud_L.has_label()) {
+      const auto t_votes = clock_type::now();
+      if (f->cloud_L.has_label()) {  // ground truth of the voxel accuracy (not part of the system)
         votes.add(vdb, world, f->cloud_L.label, origin, config.map.max_range);
         ++labelled_scans;
+        t_evaluation.push_back(ms_between(t_votes, clock_type::now()));
       }
       const auto t1 = clock_type::now();
       if (sgrid) {
@@ -277,7 +279,7 @@ int run_run(const RunArgs& args) {
         sgrid->update(f->T_end.translation());
         t_grid.push_back(ms_between(t1, clock_type::now()));
       }
-      t_mapping.push_back(ms_between(t0, t1));
+      t_mapping.push_back(ms_between(t0, t_votes));
       t_read.push_back(f->ms_read), t_odometry.push_back(f->ms_odometry), t_redeskew.push_back(f->ms_redeskew);
       t_classification.push_back(f->ms_classification);
       t_total.push_back(ms_between(f->t_in, clock_type::now()));
@@ -323,6 +325,7 @@ int run_run(const RunArgs& args) {
                          {"redeskew", stats_ms(t_redeskew)}, {"classification", stats_ms(t_classification)},
                          {"mapping", stats_ms(t_mapping)}, {"total", stats_ms(t_total)}};
   if (sgrid) report["timing_ms"]["grid"] = stats_ms(t_grid);
+  if (!t_evaluation.empty()) report["timing_ms"]["evaluation"] = stats_ms(t_evaluation);
   report["hz"] = double(processed) / wall_s;
   report["wall_s"] = wall_s;
   report["startup_s"] = std::chrono::duration<double>(t_pipeline - t_begin).count();
