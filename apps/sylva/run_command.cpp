@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "grid_truth.hpp"
 #include "lidar_input.hpp"
 #include "report_util.hpp"
 #include "scan_poses.hpp"
@@ -88,6 +89,8 @@ struct Frame {
   std::size_t index = 0;
   PointCloud cloud_L;  // re-deskewed, range-filtered, sensor frame at the scan end, with labels if any
   SE3 T_end;           // base pose at the scan end
+  double t_start = 0, t_end = 0;
+  std::optional<map::WorldScan> truth;  // the scan with the simulator's poses (grid metrics)
   std::vector<float> logits;          // per point of cloud_L, NaN: no score
   std::vector<std::uint16_t> classes; // per point sylva class for the grid (labels or the network's)
   clock_type::time_point t_in;
@@ -133,8 +136,10 @@ int run_run(const RunArgs& args) {
   if (sequence) meta = io::read_sequence_meta(args.input);
   const double min_range = std::max(config.map.min_range, meta ? meta->lidar.min_range : 0.0);
   std::optional<io::Trajectory> gt_imu;  // the simulator's base trajectory at the IMU rate
+  const std::optional<io::Trajectory> gt_trajectory =
+      sequence ? ground_truth_trajectory(args.input) : std::nullopt;
   if (args.poses == "gt") {
-    gt_imu = sequence ? ground_truth_trajectory(args.input) : std::nullopt;
+    gt_imu = gt_trajectory;
     if (!gt_imu || gt_imu->empty()) throw Error("--poses gt needs a sylva sequence with the simulator's ground truth", args.input);
   }
   if (in.imu.empty()) config.odometry.use_imu = false;
@@ -161,6 +166,13 @@ int run_run(const RunArgs& args) {
   map::VdbMap vdb(config.map);
   std::optional<grid::SemanticGrid> sgrid;
   if (with_grid) sgrid.emplace(config.grid, robot_height);
+  // Grid metrics (as `sylva grid`) where the simulator's truth exists; the grid then lives in the
+  // ground-truth frame, the estimated poses anchored to it at the first scan.
+  std::unique_ptr<GridTruth> grid_truth;
+  if (sgrid && meta && gt_trajectory && !gt_trajectory->empty())
+    grid_truth = GridTruth::open(args.input, *meta, gt_trajectory, config.grid, robot_height);
+  std::optional<SE3> T_anchor;
+  double t_first = 0, t_last = 0;
   VoxelLabelVotes votes;
   learning::Metrics class_metrics;
   bool class_metrics_used = false;
@@ -201,6 +213,10 @@ int run_run(const RunArgs& args) {
                                                 std::numeric_limits<double>::infinity(), in.T_base_lidar.translation());
         f.cloud_L = transformed(d, in.T_base_lidar.inverse());
         f.T_end = T_end;
+        f.t_start = t_start, f.t_end = t_end;
+        if (grid_truth && scan.has_label())
+          f.truth = map::world_scan(scan, in.T_base_lidar, map::pose_at(gt_trajectory->stamps, gt_trajectory->poses, ts),
+                                    map::pose_at(gt_trajectory->stamps, gt_trajectory->poses, te), config.grid.min_range);
         const auto t3 = clock_type::now();
         f.ms_read = ms_between(f.t_in, t1), f.ms_odometry = ms_between(t1, t2), f.ms_redeskew = ms_between(t2, t3);
         est.stamps.push_back(t_end);
@@ -271,12 +287,21 @@ int run_run(const RunArgs& args) {
         t_evaluation.push_back(ms_between(t_votes, clock_type::now()));
       }
       const auto t1 = clock_type::now();
+      if (processed == 0) t_first = f->t_start;
+      t_last = f->t_end;
       if (sgrid) {
+        SE3 T_grid;  // estimated world -> ground-truth world (identity without truth or with --poses gt)
+        if (grid_truth && !gt_imu) {
+          if (!T_anchor) T_anchor = map::pose_at(gt_trajectory->stamps, gt_trajectory->poses, f->t_end) * f->T_end.inverse();
+          T_grid = *T_anchor;
+        }
         PointCloud cloud;
         cloud.xyz = std::move(world);
+        for (Eigen::Vector3d& p : cloud.xyz) p = T_grid * p;
         cloud.label = std::move(f->classes);
-        sgrid->integrate(cloud, origin);
-        sgrid->update(f->T_end.translation());
+        sgrid->integrate(cloud, T_grid * origin);
+        sgrid->update((T_grid * f->T_end).translation());
+        if (grid_truth) grid_truth->add(*sgrid, f->truth ? *f->truth : map::WorldScan{});
         t_grid.push_back(ms_between(t1, clock_type::now()));
       }
       t_mapping.push_back(ms_between(t0, t_votes));
@@ -359,8 +384,11 @@ int run_run(const RunArgs& args) {
     report["map"]["voxels_evaluated"] = acc.evaluated;
     report["map"]["traversability_input"] = classifier ? "network scores" : "ground-truth class scores";
   }
-  if (sgrid) report["grid"] = {{"resolution_m", config.grid.resolution}, {"length_m", config.grid.length},
-                               {"robot_height_m", robot_height}, {"semantics", classifier ? "network" : "labels"}};
+  if (sgrid) {
+    report["grid"] = {{"resolution_m", config.grid.resolution}, {"length_m", config.grid.length},
+                      {"robot_height_m", robot_height}, {"semantics", classifier ? "network" : "labels"}};
+    if (grid_truth) report["grid"].update(grid_truth->finish(args.out, t_first, t_last));
+  }
   report["peak_rss_mb"] = peak_rss_mb();
   write_file_atomic((out / "report.json").string(), report.dump(2) + "\n");
 
@@ -371,6 +399,10 @@ int run_run(const RunArgs& args) {
               processed, interrupted ? " (interrupted)" : "", report["hz"].get<double>(), t["odometry"]["mean"].get<double>(),
               t["classification"]["mean"].get<double>(), t["mapping"]["mean"].get<double>(), grid_ms,
               report["peak_rss_mb"].get<double>());
+  if (report.contains("grid") && report["grid"].contains("obstacle_recall"))
+    std::printf("  grid: false obstacles %.2f %%, obstacle recall %.4f, steep cells %zu -> %zu\n",
+                report["grid"]["false_obstacle_percent"].get<double>(), report["grid"]["obstacle_recall"].get<double>(),
+                report["grid"]["steep_cells_standard"].get<std::size_t>(), report["grid"]["steep_cells_merged"].get<std::size_t>());
   if (report.contains("odometry"))
     std::printf("  ATE %.3f m (SE(3) aligned), RPE %.2f %% over %.1f m\n", report["odometry"]["ate_rmse_m"].get<double>(),
                 report["odometry"]["rpe_percent"].get<double>(), report["odometry"]["path_length_m"].get<double>());

@@ -65,7 +65,9 @@ TEST(RunCli, LabelsWritesEverything) {
   }
   EXPECT_GT(r["map"]["voxels_occupied"].get<int>(), 1000);
   EXPECT_GT(r["map"]["voxel_traversability_accuracy"].get<double>(), 0.98);
-  EXPECT_TRUE(r.contains("grid"));
+  for (const char* k : {"false_obstacle_percent", "obstacle_recall", "steep_cells_standard", "steep_cells_merged"})
+    EXPECT_TRUE(r["grid"].contains(k)) << k;  // the grid block of `sylva grid`
+  EXPECT_TRUE(fs::exists(out + "/map/evaluation.png"));
   EXPECT_FALSE(r.contains("classification"));  // no network ran
   EXPECT_LE(r["pipeline"]["queue_high_water"]["mapping"].get<int>(), r["pipeline"]["queue_capacity"].get<int>());
 }
