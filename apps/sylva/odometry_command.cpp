@@ -49,6 +49,7 @@ int run_odometry(const OdometryArgs& args) {
   odometry::LidarInertialOdometry lio(config, in.T_base_lidar, in.T_base_imu);
   std::vector<double> t_odometry, t_total;
   std::size_t imu_next = 0, gaps = 0, gravity_frames = 0, iterations = 0;
+  std::vector<double> rss_every_500;
   // Per-frame diagnostics (docs/formats.md): what a user checks when a run goes wrong.
   std::string frames_csv = "frame,time_s,points,keypoints,iterations,correspondences,threshold_m,beta,imu_used,gravity_term,ms\n";
   for (std::size_t k = 0; k < in.frames; ++k) {
@@ -72,6 +73,7 @@ int run_odometry(const OdometryArgs& args) {
                   r.keypoints.size(), r.iterations, r.correspondences, r.threshold, r.beta, int(r.imu_used),
                   int(r.gravity_term), t_odometry.back());
     frames_csv += line;
+    if ((k + 1) % 500 == 0) rss_every_500.push_back(current_rss_mb());  // bounded memory check
     if (args.progress) std::fprintf(stderr, "\rodometry: frame %zu/%zu", k + 1, in.frames);
   }
   if (args.progress) std::fprintf(stderr, "\n");
@@ -102,6 +104,7 @@ int run_odometry(const OdometryArgs& args) {
     report["odometry"] = odometry_metrics_block(io::read_tum(in.gt), est);
   }
   report["peak_rss_mb"] = peak_rss_mb();
+  report["rss_mb_every_500_frames"] = rss_every_500;
   write_file_atomic((fs::path(args.out) / "frames.csv").string(), frames_csv);
   write_file_atomic((fs::path(args.out) / "report.json").string(), report.dump(2) + "\n");
 

@@ -10,22 +10,15 @@
 
 #include "sylva_testing.hpp"
 
-namespace {
-
-int run_sylva(const std::string& args, const sylva::testing::TempDir& dir) {
-  const int status = std::system((std::string(SYLVA_BINARY) + " --quiet " + args + " >" + dir.file("log") + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-}  // namespace
+using sylva::testing::sylva_cli;
 
 TEST(GridCli, WritesLayersAndReport) {
   sylva::testing::TempDir dir;
   const std::string seq = dir.file("seq");
-  ASSERT_EQ(run_sylva("simulate --preset ugv-trail --frames 6 --seed 4 --camera --out " + seq, dir), 0);
+  ASSERT_EQ(sylva_cli("simulate --preset ugv-trail --frames 6 --seed 4 --camera --out " + seq, dir), 0);
   for (const std::string semantics : {"labels", "camera"}) {
     const std::string out = dir.file(semantics);
-    ASSERT_EQ(run_sylva("grid " + seq + " --out " + out + " --poses gt --semantics " + semantics, dir), 0)
+    ASSERT_EQ(sylva_cli("grid " + seq + " --out " + out + " --poses gt --semantics " + semantics, dir), 0)
         << sylva::testing::slurp(dir.file("log"));
     const nlohmann::json r = nlohmann::json::parse(sylva::testing::slurp(out + "/report.json"));
     EXPECT_EQ(r["frames"], 6);
@@ -44,7 +37,7 @@ TEST(GridCli, WritesLayersAndReport) {
     }
   }
   // Errors: one line, exit 1 for a runtime error, 2 for usage.
-  EXPECT_EQ(run_sylva("grid " + dir.file("nothing") + " --out " + dir.file("x"), dir), 1);
+  EXPECT_EQ(sylva_cli("grid " + dir.file("nothing") + " --out " + dir.file("x"), dir), 1);
   EXPECT_EQ(sylva::testing::slurp(dir.file("log")).rfind("sylva: error: ", 0), 0u);
-  EXPECT_EQ(run_sylva("grid " + seq + " --out " + dir.file("x") + " --semantics paint", dir), 2);
+  EXPECT_EQ(sylva_cli("grid " + seq + " --out " + dir.file("x") + " --semantics paint", dir), 2);
 }

@@ -12,15 +12,7 @@
 #include "sylva/io/sequence.hpp"
 #include "sylva_testing.hpp"
 
-namespace {
-
-int sylva_cli(const std::string& args, const sylva::testing::TempDir& dir) {
-  const std::string cmd = std::string(SYLVA_BINARY) + " --quiet " + args + " >" + dir.file("log") + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-}  // namespace
+using sylva::testing::sylva_cli;
 
 TEST(LearningCli, TrainLossDecreasesResumeAndClassify) {
   sylva::testing::TempDir dir;

@@ -11,15 +11,7 @@
 #include "sylva/map/vdb_map.hpp"
 #include "sylva_testing.hpp"
 
-namespace {
-
-int sylva_cli(const std::string& args, const sylva::testing::TempDir& dir) {
-  const std::string cmd = std::string(SYLVA_BINARY) + " --quiet " + args + " >" + dir.file("log") + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-}  // namespace
+using sylva::testing::sylva_cli;
 
 TEST(MapCli, WritesVdbPlyAndReport) {
   sylva::testing::TempDir dir;

@@ -1,5 +1,7 @@
 #pragma once
 // Shared helpers for tests: where the real data is, temp dirs, corrupting copies.
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -78,5 +80,14 @@ std::string error_of(Fn&& fn) {
   }
   return "no error";
 }
+
+#ifdef SYLVA_BINARY
+// Runs `sylva --quiet ARGS`, stdout and stderr to DIR/log; the exit status (-1 if it did not exit).
+inline int sylva_cli(const std::string& args, const TempDir& dir) {
+  const std::string cmd = std::string(SYLVA_BINARY) + " --quiet " + args + " >" + dir.file("log") + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+#endif
 
 }  // namespace sylva::testing
