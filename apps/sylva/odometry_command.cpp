@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <future>
 #include <memory>
 #include <vector>
 
@@ -52,9 +53,12 @@ int run_odometry(const OdometryArgs& args) {
   std::vector<double> rss_every_500;
   // Per-frame diagnostics (docs/formats.md): what a user checks when a run goes wrong.
   std::string frames_csv = "frame,time_s,points,keypoints,iterations,correspondences,threshold_m,beta,imu_used,gravity_term,ms\n";
+  // The next scan is read while this one registers (reading a PLY scan is ~10 % of a frame).
+  std::future<PointCloud> next = std::async(std::launch::async, in.load_scan, std::size_t(0));
   for (std::size_t k = 0; k < in.frames; ++k) {
     const auto t0 = clock::now();
-    PointCloud scan = in.load_scan(k);
+    PointCloud scan = next.get();
+    if (k + 1 < in.frames) next = std::async(std::launch::async, in.load_scan, k + 1);
     remove_non_finite(scan);
     // IMU samples up to this scan's end.
     const double t_end = scan.stamp + (scan.has_time() ? *std::max_element(scan.time.begin(), scan.time.end()) : 0.0);
