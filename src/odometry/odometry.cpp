@@ -88,13 +88,14 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
   ImuMotionModel model;
   Vector6d xi = Vector6d::Zero();  // body twist per second (constant velocity)
   if (config_.use_imu) {
-    avg = average_imu(std::vector<ImuSample>(imu_.begin(), imu_.end()), t_prev, t_end, T_base_imu_, gyro_bias_);
+    const std::vector<ImuSample> samples(imu_.begin(), imu_.end());
+    avg = average_imu(samples, t_prev, t_end, T_base_imu_, gyro_bias_);
     if (avg.valid && avg.max_gap_s <= config_.max_imu_gap_s) {
       out.imu_used = true;
       const Eigen::Vector3d v0_B = T_prev.so3().inverse() * velocity_N_;
       model = config_.imu_integration == "samples"
-                  ? make_motion_model_from_samples(std::vector<ImuSample>(imu_.begin(), imu_.end()), t_prev, t_end,
-                                                   T_base_imu_, gyro_bias_, v0_B, T_prev.so3(), config_.gravity)
+                  ? make_motion_model_from_samples(samples, t_prev, t_end, T_base_imu_, gyro_bias_, v0_B, T_prev.so3(),
+                                                   config_.gravity)
                   : make_motion_model(avg, v0_B, T_prev.so3(), config_.gravity);
     } else {
       out.imu_gap = true;
@@ -130,8 +131,8 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
   prior.kappa_translation = config_.prior_kappa_translation;
   const RegistrationResult reg = register_points(keypoints, map_, T_pred, opt, gp, prior);
 
-  adaptive_.update(T_pred.inverse() * reg.pose, T_prev.inverse() * reg.pose);
   const SE3 motion = T_prev.inverse() * reg.pose;
+  adaptive_.update(T_pred.inverse() * reg.pose, motion);
   still_so_far_ = still_so_far_ && out.imu_used && avg.omega_B.norm() < config_.standstill_gyro_th &&
                   motion.translation().norm() < 0.01 && motion.so3().log().norm() < 1e-3;
   if (still_so_far_ && config_.estimate_gyro_bias) {
