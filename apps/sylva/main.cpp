@@ -220,6 +220,7 @@ int main(int argc, char** argv) {
   run->add_flag("--no-grid", rn.no_grid, "Skip the semantic grid (Overcoming Nature)");
   run->add_option("--config", rn.config, "YAML file with odometry:, map: and grid: sections overriding the defaults");
   run->add_option("--frames", rn.max_frames, "Process only the first N scans (0: all)");
+  run->add_option("--mcap", rn.mcap, "Also write the results as ROS 2 messages in an MCAP file (Odometry, /tf, Path, traversability PointCloud2, GridMap)");
   run->add_option("--queue", rn.queue_capacity, "Frames each queue between stages holds at most")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -41,6 +41,7 @@
 #include "sylva/odometry/odometry.hpp"
 #include "sylva/pipeline/bounded_queue.hpp"
 #include "sylva/pipeline/topdown.hpp"
+#include "sylva/ros/result_bag.hpp"
 
 namespace sylva::app {
 namespace fs = std::filesystem;
@@ -48,6 +49,30 @@ using nlohmann::json;
 using clock_type = std::chrono::steady_clock;
 
 namespace {
+
+// Odometry + /tf + Path, the traversability classified cloud and the final grid as ROS 2 messages
+// (docs/formats.md): what Foxglove or `ros2 bag play` shows. The grid is in the map's frame.
+void write_results_mcap(const std::string& path, const io::Trajectory& est, const PointCloud& classified,
+                        const grid::SemanticGrid* grid) {
+  ros::ResultBag bag(path);
+  for (std::size_t k = 0; k < est.size(); ++k) bag.add_pose(est.stamps[k], est.poses[k]);
+  PointCloud cloud;
+  cloud.xyz = classified.xyz;
+  cloud.stamp = est.size() ? est.stamps.back() : 0.0;
+  if (const ExtraField* p = classified.extra("p_trav")) cloud.add_extra("traversability").values = p->values;
+  bag.add_traversability_cloud(cloud, "odom");
+  if (grid) {
+    const grid::GridMap& m = grid->map();
+    ros::GridLayers g;
+    g.stamp = cloud.stamp;
+    g.resolution = m.resolution();
+    g.origin_x = m.origin().x() * m.resolution(), g.origin_y = m.origin().y() * m.resolution();
+    g.rows = g.cols = m.size();
+    for (const std::string& name : m.layer_names()) g.names.push_back(name), g.layers.push_back(m.unwrapped(m.layer(name)));
+    bag.add_grid(g);
+  }
+  bag.close();
+}
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_sigint(int) { g_stop.store(true); }
@@ -334,7 +359,9 @@ int run_run(const RunArgs& args) {
   io::write_tum((out / "trajectory.tum").string(), est);
   const std::vector<map::OccupiedVoxel> occupied = vdb.occupied_voxels();
   vdb.save((out / "map.vdb").string());
-  io::write_ply((out / "map.ply").string(), map::classified_cloud(vdb));
+  const PointCloud classified = map::classified_cloud(vdb);
+  io::write_ply((out / "map.ply").string(), classified);
+  if (!args.mcap.empty()) write_results_mcap(args.mcap, est, classified, sgrid ? &*sgrid : nullptr);
   io::write_png((out / "traversability.png").string(), pipeline::traversability_image(occupied));
 
   json report;

@@ -10,6 +10,7 @@ namespace sylva::app {
 
 struct RunArgs {
   std::string input, out, config, model;
+  std::string mcap;  // results as ROS 2 messages (issue 10), "" = none
   std::string poses = "odometry";  // odometry | gt
   std::string scores = "model";    // model | labels
   bool no_grid = false;

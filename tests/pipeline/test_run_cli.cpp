@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <thread>
 #include <nlohmann/json.hpp>
 
@@ -20,10 +21,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int run_sylva(const std::string& args, const sylva::testing::TempDir& dir) {
-  const int status = std::system((std::string(SYLVA_BINARY) + " --quiet " + args + " >" + dir.file("log") + " 2>&1").c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int run_sylva(const std::string& args, const sylva::testing::TempDir& dir) { return sylva::testing::sylva_cli(args, dir); }
 
 const std::string& sequence() {  // one short simulated forest sequence for all tests
   static sylva::testing::TempDir dir;
@@ -50,8 +48,19 @@ void expect_outputs(const std::string& out, std::size_t frames) {
 TEST(RunCli, LabelsWritesEverything) {
   sylva::testing::TempDir dir;
   const std::string out = dir.file("out");
-  ASSERT_EQ(run_sylva("run " + sequence() + " --out " + out + " --scores labels", dir), 0) << sylva::testing::slurp(dir.file("log"));
+  ASSERT_EQ(run_sylva("run " + sequence() + " --out " + out + " --scores labels --mcap " + dir.file("results.mcap"), dir), 0)
+      << sylva::testing::slurp(dir.file("log"));
   expect_outputs(out, 12);
+  // The results as ROS 2 messages (issue 10): one Odometry and /tf per frame, the cloud, the grid, the Path.
+  ASSERT_EQ(run_sylva("info " + dir.file("results.mcap") + " --json", dir), 0);
+  const nlohmann::json bag = nlohmann::json::parse(sylva::testing::slurp(dir.file("log")));
+  std::map<std::string, int> count;
+  for (const auto& t : bag["topics"]) count[t["type"].get<std::string>()] = t["message_count"].get<int>();
+  EXPECT_EQ(count["nav_msgs/msg/Odometry"], count["tf2_msgs/msg/TFMessage"]);
+  EXPECT_GT(count["nav_msgs/msg/Odometry"], 0);
+  EXPECT_EQ(count["sensor_msgs/msg/PointCloud2"], 1);
+  EXPECT_EQ(count["grid_map_msgs/msg/GridMap"], 1);
+  EXPECT_EQ(count["nav_msgs/msg/Path"], 1);
   const nlohmann::json r = nlohmann::json::parse(sylva::testing::slurp(out + "/report.json"));
   for (const char* s : {"odometry", "classification", "mapping", "grid", "total"})
     for (const char* k : {"mean", "p50", "p95", "max"}) EXPECT_TRUE(r["timing_ms"][s].contains(k)) << s << " " << k;
