@@ -122,7 +122,9 @@ TEST(RunCli, SigintWritesValidOutputs) {
   EXPECT_GE(frames, 1u);
   EXPECT_LE(frames, 12u);
   expect_outputs(out, frames);
-  if (frames < 12) EXPECT_TRUE(r["interrupted"].get<bool>());
+  if (frames < 12) {
+    EXPECT_TRUE(r["interrupted"].get<bool>());
+  }
 }
 
 TEST(RunCli, Errors) {
