@@ -10,15 +10,23 @@
 
 namespace sylva::odometry {
 
+namespace {
+// The samples with t in [t0, t1], in time order (the buffer may hold them out of order).
+std::vector<const ImuSample*> samples_in(const std::vector<ImuSample>& samples, double t0, double t1) {
+  std::vector<const ImuSample*> in;
+  for (const auto& s : samples)
+    if (s.t >= t0 && s.t <= t1) in.push_back(&s);
+  std::sort(in.begin(), in.end(), [](const ImuSample* a, const ImuSample* b) { return a->t < b->t; });
+  return in;
+}
+}  // namespace
+
 ImuAverage average_imu(const std::vector<ImuSample>& samples, double t0, double t1, const SE3& T_base_imu,
                        const Eigen::Vector3d& gyro_bias) {
   ImuAverage out;
   const Eigen::Matrix3d R_BS = T_base_imu.rotation();
   const Eigen::Vector3d& t_BS = T_base_imu.translation();
-  std::vector<const ImuSample*> in;
-  for (const auto& s : samples)
-    if (s.t >= t0 && s.t <= t1) in.push_back(&s);
-  std::sort(in.begin(), in.end(), [](const ImuSample* a, const ImuSample* b) { return a->t < b->t; });
+  const std::vector<const ImuSample*> in = samples_in(samples, t0, t1);
   out.samples = in.size();
   out.valid = !in.empty();
   if (in.empty()) {
@@ -78,10 +86,7 @@ ImuMotionModel make_motion_model_from_samples(const std::vector<ImuSample>& samp
                                               const Eigen::Vector3d& v0_B, const SO3& R_NB, double gravity) {
   ImuMotionModel m;
   m.v0_B = v0_B;
-  std::vector<const ImuSample*> in;
-  for (const auto& s : samples)
-    if (s.t >= t0 && s.t <= t1) in.push_back(&s);
-  std::sort(in.begin(), in.end(), [](const ImuSample* a, const ImuSample* b) { return a->t < b->t; });
+  const std::vector<const ImuSample*> in = samples_in(samples, t0, t1);
   if (in.empty() || t1 <= t0) return m;
   const Eigen::Matrix3d R_BS = T_base_imu.rotation();
   const Eigen::Vector3d& t_BS = T_base_imu.translation();
