@@ -27,7 +27,7 @@ ConfigNode convert(const YAML::Node& y) {
       break;
     case YAML::NodeType::Map:
       n.kind = ConfigNode::Kind::Map;
-      for (const auto& kv : y) n.map.emplace_back(kv.first.as<std::string>(), convert(kv.second));
+      for (const auto& kv : y) n.map.push_back({kv.first.as<std::string>(), convert(kv.second)});
       break;
     default:
       n.kind = ConfigNode::Kind::Null;

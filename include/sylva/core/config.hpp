@@ -27,9 +27,14 @@ struct ConfigNode {
   enum class Kind { Null, Scalar, Map, Sequence };
   Kind kind = Kind::Null;
   std::string scalar;
-  std::vector<std::pair<std::string, ConfigNode>> map;  // in file order
+  struct Entry;             // {first: key, second: value}, like the std::pair it replaces:
+  std::vector<Entry> map;   // in file order (a pair of the incomplete type breaks clang 14)
   std::vector<ConfigNode> sequence;
   int line = 0;  // 1-based, 0 if unknown
+};
+struct ConfigNode::Entry {
+  std::string first;
+  ConfigNode second;
 };
 
 // Parses YAML text; `source` names it in errors (a file path). Throws sylva::Error.
