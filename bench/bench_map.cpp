@@ -3,7 +3,8 @@
 // Prints per-scan integration times, map memory, the agreement of voxel states and, last,
 //   vdb_vs_octomap speedup=<octomap / sylva> agreement=<fraction> sylva_ms=<per scan> octomap_ms=<per scan>
 //
-//   sylva_bench_map [--frames N] [--skip K] [--seq DIR] [--threads T] [--sylva-only]
+//   sylva_bench_map [--frames N] [--skip K] [--seq DIR] [--threads T] [--sylva-only] [--scalar]
+// --scalar: the scalar ray walk instead of the AVX-512 one (same voxels).
 // Without --seq it simulates `ugv-trail --frames K+N --seed 1` into the temp directory once.
 #include <algorithm>
 #include <chrono>
@@ -85,12 +86,12 @@ Agreement compare(const sylva::map::VdbMap& map, const octomap::OcTree& tree) {
 int main(int argc, char** argv) {
   sylva::keep_freed_memory_in_heap();
   int frames = 10, skip = 20, threads = 0;
-  bool sylva_only = false;
+  bool sylva_only = false, scalar = false;
   std::string seq;
   for (int i = 1; i < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--sylva-only") {
-      sylva_only = true, --i;
+    if (a == "--sylva-only" || a == "--scalar") {
+      (a == "--scalar" ? scalar : sylva_only) = true, --i;
       continue;
     }
     if (i + 1 >= argc) return std::fprintf(stderr, "%s needs a value\n", a.c_str()), 2;
@@ -132,14 +133,19 @@ int main(int argc, char** argv) {
       logits.push_back(sylva::map::logits_from_labels(w.labels, config.score_clamp));
       scans.push_back(std::move(w));
     }
-    std::printf("map bench: %s (%s), frames %d..%d, %.0f points/scan, voxel %.2f m, max range %.0f m\n", seq.c_str(),
-                meta.lidar.model.c_str(), skip, skip + frames - 1, double(points) / frames, config.voxel_size,
-                config.max_range);
+    std::printf("map bench: %s (%s), frames %d..%d, %.0f points/scan, voxel %.2f m, max range %.0f m, %s ray walk\n",
+                seq.c_str(), meta.lidar.model.c_str(), skip, skip + frames - 1, double(points) / frames,
+                config.voxel_size, config.max_range, [&] {
+                  sylva::map::VdbMap probe(config);
+                  probe.set_simd(!scalar);
+                  return probe.simd() ? "AVX-512" : "scalar";
+                }());
 
     auto run_sylva = [&](int n_threads, std::vector<double>& ms, sylva::map::IntegrationStats& sum, double& cpu) {
       tbb::global_control gc(tbb::global_control::max_allowed_parallelism,
                              n_threads > 0 ? std::size_t(n_threads) : std::size_t(tbb::this_task_arena::max_concurrency()));
       sylva::map::VdbMap map(config);
+      map.set_simd(!scalar);
       const double c0 = cpu_ms();
       for (std::size_t k = 0; k < scans.size(); ++k) {
         const auto t0 = clock_type::now();

@@ -82,42 +82,53 @@ class BlockMarks {
 // Voxel key of a coordinate as OctoMap computes it: floor(c * (1 / resolution)) in double.
 inline int voxel_key(double c, double inv_resolution) { return int(std::floor(inv_resolution * c)); }
 
-// Marks the free voxels of the ray o -> e into `m`: the origin's voxel and every voxel the
-// segment enters before the end's voxel (excluded); none if both are in one voxel. The
-// arithmetic is OctoMap's computeRayKeys (Amanatides & Woo with a float direction, double step
-// times, the same tie-breaking and the same stop when rounding steps past the end's voxel), so
-// that both maps carve the same voxels (D4.4 §4.2). The state stays in registers, and the block
-// changes only when a step leaves the 8^3 block. Returns the number of voxels visited.
-inline int cast_ray(BlockMarks& m, const float o[3], const float e[3], const int ko[3], double resolution,
-                     double inv_resolution) {
+// The DDA state of one ray at its origin's voxel, keys relative to the blocks' base. Shared by
+// the scalar and the SIMD walks (ray_batch.hpp), so that both take the same steps.
+struct RayStart {
+  double t[3], dt[3], length;
+  int k[3], e[3], step[3];
+};
+
+// Set-up of the ray o -> e (false: both in one voxel, nothing to mark). The arithmetic is
+// OctoMap's computeRayKeys (Amanatides & Woo with a float direction, double step times), so that
+// both maps carve the same voxels (D4.4 §4.2).
+inline bool ray_start(const Eigen::Vector3i& base, const float o[3], const float e[3], const int ko[3],
+                      double resolution, double inv_resolution, RayStart& r) {
   const int ke[3] = {voxel_key(e[0], inv_resolution), voxel_key(e[1], inv_resolution),
                      voxel_key(e[2], inv_resolution)};
-  if (ke[0] == ko[0] && ke[1] == ko[1] && ke[2] == ko[2]) return 0;
+  if (ke[0] == ko[0] && ke[1] == ko[1] && ke[2] == ko[2]) return false;
   float d[3] = {e[0] - o[0], e[1] - o[1], e[2] - o[2]};
-  const double length = double(float(std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]))));
-  for (float& x : d) x /= float(length);
-  int step[3];
-  double t[3], dt[3];
+  r.length = double(float(std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]))));
+  for (float& x : d) x /= float(r.length);
   for (int i = 0; i < 3; ++i) {
-    step[i] = d[i] > 0.0f ? 1 : d[i] < 0.0f ? -1 : 0;
-    if (step[i] != 0) {
+    r.step[i] = d[i] > 0.0f ? 1 : d[i] < 0.0f ? -1 : 0;
+    if (r.step[i] != 0) {
       double border = (double(ko[i]) + 0.5) * resolution;
-      border += float(step[i] * resolution * 0.5);
-      t[i] = (border - double(o[i])) / double(d[i]);
-      dt[i] = resolution / std::fabs(double(d[i]));
+      border += float(r.step[i] * resolution * 0.5);
+      r.t[i] = (border - double(o[i])) / double(d[i]);
+      r.dt[i] = resolution / std::fabs(double(d[i]));
     } else {
-      t[i] = dt[i] = std::numeric_limits<double>::max();
+      r.t[i] = r.dt[i] = std::numeric_limits<double>::max();
     }
+    r.k[i] = ko[i] - base[i];
+    r.e[i] = ke[i] - base[i];
   }
-  double tx = t[0], ty = t[1], tz = t[2];
-  const double dtx = dt[0], dty = dt[1], dtz = dt[2];
-  const Eigen::Vector3i& base = m.base();
-  int x = ko[0] - base.x(), y = ko[1] - base.y(), z = ko[2] - base.z();
-  const int ex = ke[0] - base.x(), ey = ke[1] - base.y(), ez = ke[2] - base.z();
+  return true;
+}
+
+// Marks the free voxels of a ray into `m`: the origin's voxel and every voxel the segment enters
+// before the end's voxel (excluded), with OctoMap's tie-breaking and its stop when rounding steps
+// past the end's voxel. The state stays in registers, and the block changes only when a step
+// leaves the 8^3 block. Returns the number of voxels visited.
+inline int walk_ray(BlockMarks& m, const RayStart& r) {
+  double tx = r.t[0], ty = r.t[1], tz = r.t[2];
+  const double dtx = r.dt[0], dty = r.dt[1], dtz = r.dt[2], length = r.length;
+  int x = r.k[0], y = r.k[1], z = r.k[2];
+  const int ex = r.e[0], ey = r.e[1], ez = r.e[2];
   int remaining = std::abs(ex - x) + std::abs(ey - y) + std::abs(ez - z);  // steps to the end's voxel
   std::uint32_t bi = m.block_index(x, y, z);
-  const std::int64_t bsx = step[0] * std::int64_t(m.stride_x()), bsy = step[1] * std::int64_t(m.stride_y()),
-                     bsz = step[2];
+  const int sx = r.step[0], sy = r.step[1], sz = r.step[2];
+  const std::int64_t bsx = sx * std::int64_t(m.stride_x()), bsy = sy * std::int64_t(m.stride_y()), bsz = sz;
   Block* blk = &m.block(bi);
   int lx = x & 7, ly = y & 7, lz = z & 7;
   // Bits of the current 64-voxel word (fixed x within the block) gather in a register and go to
@@ -125,7 +136,6 @@ inline int cast_ray(BlockMarks& m, const float o[3], const float e[3], const int
   std::uint64_t* word = &blk->free[lx];
   std::uint64_t bits = 0;
   int bit = (ly << 3) | lz;
-  const int sx = step[0], sy = step[1], sz = step[2];
   bool origin = true;
   int steps = 0;
   for (;;) {

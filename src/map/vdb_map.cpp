@@ -6,10 +6,6 @@
 #include <chrono>
 #include <cmath>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
-
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -17,7 +13,8 @@
 #include <tbb/parallel_sort.h>
 
 #include "grids.hpp"
-#include "ray_marks.hpp"
+#include "leaf_update.hpp"
+#include "ray_batch.hpp"
 #include "sylva/core/error.hpp"
 
 namespace sylva::map {
@@ -32,45 +29,6 @@ double ms_since(std::chrono::steady_clock::time_point& t) {
 }
 
 std::int16_t to_fixed(double l) { return std::int16_t(std::lround(l * kLogOddsScale)); }
-
-// The occupancy updates of one 64-voxel word of a leaf (D4.4 §4.2): v += miss where `free`,
-// v += hit where `hit` (disjoint), clamped. Clamping every lane is exact: untouched values
-// already lie within [lo, hi], and a miss cannot exceed hi nor a hit fall below lo.
-struct LaneMasks {
-  std::int16_t lanes[256][8];
-  constexpr LaneMasks() : lanes() {
-    for (int b = 0; b < 256; ++b)
-      for (int j = 0; j < 8; ++j) lanes[b][j] = std::int16_t((b >> j) & 1 ? -1 : 0);
-  }
-};
-constexpr LaneMasks kLaneMasks;
-
-inline void update_word(std::int16_t* v, std::uint64_t free, std::uint64_t hit, std::int16_t miss_update,
-                        std::int16_t hit_update, std::int16_t lo, std::int16_t hi) {
-#if defined(__SSE2__)
-  const __m128i vm = _mm_set1_epi16(miss_update), vh = _mm_set1_epi16(hit_update);
-  const __m128i vlo = _mm_set1_epi16(lo), vhi = _mm_set1_epi16(hi);
-  for (int k = 0; k < 8; ++k) {
-    const unsigned fb = unsigned(free >> (8 * k)) & 255u, hb = unsigned(hit >> (8 * k)) & 255u;
-    if (!(fb | hb)) continue;
-    const __m128i mf = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kLaneMasks.lanes[fb]));
-    const __m128i mh = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kLaneMasks.lanes[hb]));
-    const __m128i d = _mm_or_si128(_mm_and_si128(mf, vm), _mm_and_si128(mh, vh));
-    __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + 8 * k));
-    x = _mm_min_epi16(_mm_max_epi16(_mm_add_epi16(x, d), vlo), vhi);
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(v + 8 * k), x);
-  }
-#else
-  for (std::uint64_t b = free; b; b &= b - 1) {
-    std::int16_t& x = v[std::countr_zero(b)];
-    x = std::int16_t(std::max(int(x) + miss_update, int(lo)));
-  }
-  for (std::uint64_t b = hit; b; b &= b - 1) {
-    std::int16_t& x = v[std::countr_zero(b)];
-    x = std::int16_t(std::min(int(x) + hit_update, int(hi)));
-  }
-#endif
-}
 
 // floor(k / 8) * 8 for negative keys too.
 int floor8(int k) { return (k >> 3) * 8; }
@@ -134,8 +92,10 @@ void collect_hits(const std::vector<float>& logits, detail::BlockMarks& master, 
 struct VdbMap::Scratch {
   struct Local {
     detail::BlockMarks marks;
+    detail::RayBatch batch;
     std::uint64_t scan = ~std::uint64_t(0);
   };
+  bool simd = detail::avx512_available();
   tbb::enumerable_thread_specific<Local> locals;
   std::uint64_t scan = 0;
   std::vector<std::array<float, 3>> ends;
@@ -213,9 +173,11 @@ std::size_t cast_rays(const ScanFrame& f, std::uint64_t scan, VdbMap::Scratch& s
       local.scan = scan;
     }
     detail::BlockMarks& m = local.marks;
-    std::size_t local_steps = 0;
+    detail::RayBatch& batch = local.batch;
+    batch.clear();
+    detail::RayStart ray;
     for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      local_steps += std::size_t(detail::cast_ray(m, f.o, s.ends[i].data(), f.ko, f.res, f.inv));
+      if (detail::ray_start(f.base, f.o, s.ends[i].data(), f.ko, f.res, f.inv, ray)) batch.push(ray);
       s.hits[i] = ~std::uint64_t(0);
       if (!s.is_hit[i]) continue;
       const int x = detail::voxel_key(s.ends[i][0], f.inv) - f.base.x(),
@@ -225,6 +187,7 @@ std::size_t cast_rays(const ScanFrame& f, std::uint64_t scan, VdbMap::Scratch& s
       const std::uint64_t off = std::uint64_t(((x & 7) << 6) | ((y & 7) << 3) | (z & 7));
       s.hits[i] = (((b << 9) | off) << 24) | i;
     }
+    const std::size_t local_steps = s.simd ? detail::walk_rays_avx512(m, batch) : detail::walk_rays_scalar(m, batch);
     steps += local_steps;
   });
   return steps.load();
@@ -285,6 +248,9 @@ void collect_hits(const std::vector<float>& logits, detail::BlockMarks& master, 
 
 }  // namespace
 
+void VdbMap::set_simd(bool on) { scratch_->simd = on && detail::avx512_available(); }
+bool VdbMap::simd() const { return scratch_->simd; }
+
 IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin,
                                    const std::vector<float>& logits) {
   const std::size_t n = points.size();
@@ -315,7 +281,7 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
   s.new_trav.assign(blks.size(), nullptr);
   OccTree& occ = grids_->occupancy->tree();
   TravTree& trav = grids_->traversability->tree();
-  const std::int16_t hit = hit_, miss = miss_, lo_clamp = lo_, hi_clamp = hi_;
+  const detail::OccupancyUpdate update{miss_, hit_, lo_, hi_};
   const float l0 = 0.0f;  // log-odds of the traversability prior p0 = 0.5 (§4.1)
   std::atomic<std::size_t> frees{0};
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, s.order.size(), 64), [&](const auto& r) {
@@ -332,12 +298,12 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
       if (!leaf) leaf = s.new_occ[j] = new OccLeaf(coord, 0, false);
       std::int16_t* v = leaf->buffer().data();
       auto& mask = leaf->getValueMask();
+      std::uint64_t free[8];
       for (int w = 0; w < 8; ++w) {
-        const std::uint64_t free = blk.free[w] & ~bh.hit[w];
-        local_frees += std::size_t(std::popcount(free));
-        update_word(v + w * 64, free, bh.hit[w], miss, hit, lo_clamp, hi_clamp);
-        mask.template getWord<std::uint64_t>(Index(w)) |= free | bh.hit[w];
+        free[w] = blk.free[w] & ~bh.hit[w];
+        mask.template getWord<std::uint64_t>(Index(w)) |= free[w] | bh.hit[w];
       }
+      local_frees += detail::update_leaf(v, free, bh.hit, update, s.simd);
       TravLeaf* tleaf = nullptr;
       for (std::uint32_t u = bh.begin; u < bh.end; ++u) {
         const float l = s.hit_logit[u];

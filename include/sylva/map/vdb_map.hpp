@@ -82,6 +82,11 @@ class VdbMap {
   void save(const std::string& path) const;
   static VdbMap load(const std::string& path);
 
+  // Ray casting on 8 rays at a time with AVX-512 where the CPU has it (the default), else the
+  // scalar walk; both carve the same voxels. simd(): whether the AVX-512 walk is in use.
+  void set_simd(bool on);
+  bool simd() const;
+
   const MapConfig& config() const { return config_; }
   // Fixed-point updates derived from the config.
   std::int16_t hit_update() const { return hit_; }
