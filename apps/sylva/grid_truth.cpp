@@ -11,6 +11,7 @@
 #include "sylva/core/classes.hpp"
 #include "sylva/core/error.hpp"
 #include "sylva/io/image.hpp"
+#include "sylva/viz/figures.hpp"
 
 namespace sylva::app {
 namespace fs = std::filesystem;
@@ -60,53 +61,12 @@ std::vector<Eigen::Vector3d> read_footprint(const std::string& path, double t0, 
   return out;
 }
 
-// Rows flipped so that +y is up in the image.
-io::Image8 gray(const std::vector<float>& v, int rows, int cols, float lo, float hi) {
-  io::Image8 im{cols, rows, 3, std::vector<std::uint8_t>(std::size_t(rows) * cols * 3, 0)};
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) {
-      const float x = v[std::size_t(r) * cols + c];
-      std::uint8_t* px = &im.data[(std::size_t(rows - 1 - r) * cols + c) * 3];
-      if (std::isnan(x)) {
-        px[0] = 40, px[1] = 0, px[2] = 40;  // unknown
-        continue;
-      }
-      const float a = hi > lo ? std::clamp((x - lo) / (hi - lo), 0.f, 1.f) : 0.f;
-      px[0] = px[1] = px[2] = std::uint8_t(std::lround(255 * a));
-    }
-  return im;
-}
-
-io::Image8 classes(const std::vector<float>& v, int rows, int cols) {
-  static const std::uint8_t pal[kNumClasses][3] = {{0, 0, 0},     {140, 110, 80}, {120, 200, 60}, {40, 120, 40},
-                                                   {150, 60, 20}, {20, 80, 20},   {130, 130, 130}, {200, 160, 40},
-                                                   {230, 30, 200}, {120, 180, 255}};
-  io::Image8 im{cols, rows, 3, std::vector<std::uint8_t>(std::size_t(rows) * cols * 3, 0)};
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) {
-      const float x = v[std::size_t(r) * cols + c];
-      if (std::isnan(x) || x < 0 || x >= kNumClasses) continue;
-      std::memcpy(&im.data[(std::size_t(rows - 1 - r) * cols + c) * 3], pal[int(x)], 3);
-    }
-  return im;
-}
-
-void write_layer_png(const fs::path& dir, const std::string& name, const std::vector<float>& v, int rows, int cols) {
+// The .npy and its figure (sylva_viz: colour map by layer kind, colour bar or legend, scale bar).
+void write_layer_png(const fs::path& dir, const std::string& name, const std::vector<float>& v, int rows, int cols,
+                     double resolution) {
   io::write_npy((dir / (name + ".npy")).string(), v, rows, cols);
-  io::Image8 im;
-  if (name.find("class") != std::string::npos) {
-    im = classes(v, rows, cols);
-  } else if (name.find("slope") != std::string::npos) {
-    im = gray(v, rows, cols, 0.f, float(M_PI / 2));
-  } else if (name == grid::layer::kObstacle || name == grid::layer::kSky) {
-    im = gray(v, rows, cols, 0.f, 1.f);
-  } else {
-    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
-    for (float x : v)
-      if (!std::isnan(x)) lo = std::min(lo, x), hi = std::max(hi, x);
-    im = gray(v, rows, cols, lo, hi);
-  }
-  io::write_png((dir / (name + ".png")).string(), im);
+  viz::Raster r{v, rows, cols, 0.0, 0.0, resolution};
+  io::write_png((dir / (name + ".png")).string(), viz::layer_figure(name, r));
 }
 
 // ON Fig. 7 colours: traversed blue, detected obstacles red, their intersection purple, other
@@ -133,8 +93,15 @@ io::Image8 evaluation_image(const grid::Raster& r, const std::vector<std::uint8_
 
 }  // namespace
 
-void write_layer(const std::string& dir, const std::string& name, const std::vector<float>& v, int rows, int cols) {
-  write_layer_png(fs::path(dir), name, v, rows, cols);
+void write_elevation_comparison(const std::string& dir, const std::vector<float>& elevation, const std::vector<float>& merged,
+                                int rows, int cols, double resolution) {
+  const viz::Raster e{elevation, rows, cols, 0.0, 0.0, resolution}, m{merged, rows, cols, 0.0, 0.0, resolution};
+  io::write_png((fs::path(dir) / "elevation_vs_merged.png").string(), viz::elevation_comparison_figure(e, m));
+}
+
+void write_layer(const std::string& dir, const std::string& name, const std::vector<float>& v, int rows, int cols,
+                 double resolution) {
+  write_layer_png(fs::path(dir), name, v, rows, cols, resolution);
 }
 
 std::unique_ptr<GridTruth> GridTruth::open(const std::string& dir, const io::SequenceMeta& meta,
@@ -172,6 +139,8 @@ void GridTruth::add(const grid::SemanticGrid& grid, const map::WorldScan& truth)
     if (!rigid_class(truth.labels[i])) continue;
     const Eigen::Vector3d& p = truth.points[i];
     if ((p - truth.origin).norm() > config_.max_range) continue;
+    // A point outside the robot-centred window never reached the grid: not a cell it could detect.
+    if (!grid.map().contains(grid.map().lattice(p.head<2>()))) continue;
     const long c = raster_.index(p.x(), p.y());
     if (c < 0 || traversable_[std::size_t(c)] != 0.f) continue;
     const double h = p.z() - elevation_[std::size_t(c)];
@@ -188,7 +157,10 @@ json GridTruth::finish(const std::string& out_dir, double t_first, double t_last
   const grid::GridRecorder* recorder = &recorder_;
   const std::vector<std::uint8_t>& rigid_truth = rigid_;
   const grid::GridConfig& config = config_;
-  for (const std::string& name : recorded_) write_layer_png(map_dir, name, recorder->layer(name), raster.rows, raster.cols);
+  for (const std::string& name : recorded_)
+    write_layer_png(map_dir, name, recorder->layer(name), raster.rows, raster.cols, raster.resolution);
+  write_elevation_comparison(map_dir, recorder->layer(grid::layer::kElevation), recorder->layer(grid::layer::kMerged),
+                             raster.rows, raster.cols, raster.resolution);
   const std::vector<std::uint8_t> traversed =
       grid::footprint_mask(raster, read_footprint((fs::path(gt_dir_) / "footprint.csv").string(), t_first, t_last),
                            meta_.footprint_length_m, meta_.footprint_width_m);
