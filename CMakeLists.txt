@@ -61,6 +61,7 @@ add_subdirectory(src/map)
 add_subdirectory(src/grid)
 add_subdirectory(src/fusion)
 add_subdirectory(src/learning)
+add_subdirectory(src/viz)
 add_subdirectory(src/pipeline)
 add_subdirectory(apps/sylva)
 

@@ -90,3 +90,11 @@ foreach(t ${SYLVA_LEARNING_TESTS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/learning)
   add_dependencies(${name} sylva)  # test_learning_cli runs the binary
 endforeach()
+# Figures, report.html and the 3D viewer (issue 11); test_viz_browser drives Debian chromium with
+# playwright-core (tests/viz/js, installed once into the build tree by the fixture viz_js_setup).
+file(GLOB SYLVA_VIZ_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/viz/test_*.cpp)
+foreach(t ${SYLVA_VIZ_TESTS})
+  get_filename_component(name ${t} NAME_WE)
+  sylva_add_test(${name} ${t} sylva_viz sylva_io nlohmann_json::nlohmann_json)
+  add_dependencies(${name} sylva)  # the CLI and browser tests run the binary
+endforeach()

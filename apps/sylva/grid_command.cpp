@@ -27,6 +27,7 @@
 #include "sylva/io/image.hpp"
 #include "sylva/io/sequence.hpp"
 #include "sylva/map/scan_input.hpp"
+#include "sylva/viz/report_html.hpp"
 
 namespace sylva::app {
 namespace fs = std::filesystem;
@@ -152,7 +153,10 @@ int run_grid(const GridArgs& args) {
   const grid::GridMap& m = sgrid.map();
   const fs::path layers_dir = fs::path(args.out) / "layers";
   for (const std::string& name : m.layer_names())
-    if (name.rfind("log_odds_", 0) != 0 && name != "elevation_scan") write_layer(layers_dir, name, m.unwrapped(m.layer(name)), m.size(), m.size());
+    if (name.rfind("log_odds_", 0) != 0 && name != "elevation_scan")
+      write_layer(layers_dir, name, m.unwrapped(m.layer(name)), m.size(), m.size(), m.resolution());
+  write_elevation_comparison(layers_dir.string(), m.unwrapped(m.layer(grid::layer::kElevation)),
+                             m.unwrapped(m.layer(grid::layer::kMerged)), m.size(), m.size(), m.resolution());
 
   json report;
   report["sylva_version"] = SYLVA_VERSION;
@@ -174,6 +178,7 @@ int run_grid(const GridArgs& args) {
   if (truth) report["grid"].update(truth->finish(args.out, t_first, t_last));
   report["peak_rss_mb"] = peak_rss_mb();
   write_file_atomic((fs::path(args.out) / "report.json").string(), report.dump(2) + "\n");
+  viz::write_report_html(args.out, report);
 
   std::printf("sylva grid: %zu frames (%s poses, %s semantics), grid %.1f ms/scan (p95 %.1f), %.1f Hz end to end\n", frames,
               args.poses.c_str(), args.semantics.c_str(), report["timing_ms"]["grid"]["mean"].get<double>(),

@@ -18,8 +18,12 @@
 
 namespace sylva::app {
 
-// A grid layer as DIR/NAME.npy and a PNG rendering (grey, classes or slope) beside it.
-void write_layer(const std::string& dir, const std::string& name, const std::vector<float>& v, int rows, int cols);
+// A grid layer as DIR/NAME.npy and its figure DIR/NAME.png (viz::layer_figure; resolution: m per cell).
+void write_layer(const std::string& dir, const std::string& name, const std::vector<float>& v, int rows, int cols,
+                 double resolution);
+// DIR/elevation_vs_merged.png: the baseline elevation map beside the merged one, one colour range.
+void write_elevation_comparison(const std::string& dir, const std::vector<float>& elevation, const std::vector<float>& merged,
+                                int rows, int cols, double resolution);
 
 class GridTruth {
  public:

@@ -13,6 +13,8 @@
 #include "scan_poses.hpp"
 #include "voxel_votes.hpp"
 #include "sylva/core/config.hpp"
+#include "sylva/viz/figures.hpp"
+#include "sylva/viz/report_html.hpp"
 #include "sylva/core/error.hpp"
 #include "sylva/core/file_util.hpp"
 #include "sylva/io/cloud_io.hpp"
@@ -79,6 +81,7 @@ int run_map(const MapArgs& args) {
   const std::size_t evaluated = acc.evaluated, traversable = acc.traversable;
   vdb.save((fs::path(args.out) / "map.vdb").string());
   io::write_ply((fs::path(args.out) / "map.ply").string(), map::classified_cloud(vdb));
+  viz::write_map_figures(args.out, occupied, config.voxel_size, {}, std::nullopt);  // figures/ (issue 11)
   const double wall_s = std::chrono::duration<double>(clock::now() - t_begin).count();
 
   json report;
@@ -103,6 +106,7 @@ int run_map(const MapArgs& args) {
   }
   report["peak_rss_mb"] = peak_rss_mb();
   write_file_atomic((fs::path(args.out) / "report.json").string(), report.dump(2) + "\n");
+  viz::write_report_html(args.out, report);
 
   std::printf("sylva map: %zu frames (%s poses), mapping %.1f ms/scan (p95 %.1f), %zu occupied of %zu known voxels, %.1f MB\n",
               frames, args.poses.c_str(), report["timing_ms"]["mapping"]["mean"].get<double>(),

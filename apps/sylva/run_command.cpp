@@ -42,6 +42,8 @@
 #include "sylva/pipeline/bounded_queue.hpp"
 #include "sylva/pipeline/topdown.hpp"
 #include "sylva/ros/result_bag.hpp"
+#include "sylva/viz/figures.hpp"
+#include "sylva/viz/report_html.hpp"
 
 namespace sylva::app {
 namespace fs = std::filesystem;
@@ -363,6 +365,8 @@ int run_run(const RunArgs& args) {
   io::write_ply((out / "map.ply").string(), classified);
   if (!args.mcap.empty()) write_results_mcap(args.mcap, est, classified, sgrid ? &*sgrid : nullptr);
   io::write_png((out / "traversability.png").string(), pipeline::traversability_image(occupied));
+  const std::optional<io::Trajectory> truth = !in.gt.empty() && !gt_imu ? std::optional(io::read_tum(in.gt)) : std::nullopt;
+  viz::write_map_figures(args.out, occupied, config.map.voxel_size, est, truth);  // figures/ (issue 11)
 
   json report;
   report["sylva_version"] = SYLVA_VERSION;
@@ -418,6 +422,7 @@ int run_run(const RunArgs& args) {
   }
   report["peak_rss_mb"] = peak_rss_mb();
   write_file_atomic((out / "report.json").string(), report.dump(2) + "\n");
+  viz::write_report_html(args.out, report, est, truth);
 
   const json& t = report["timing_ms"];
   char grid_ms[32] = "";
@@ -437,7 +442,7 @@ int run_run(const RunArgs& args) {
     std::printf("  voxel traversability accuracy %.4f over %zu voxels (%s), %zu occupied voxels, %.1f MB\n",
                 acc.accuracy(), acc.evaluated, report["map"]["traversability_input"].get<std::string>().c_str(),
                 occupied.size(), vdb.memory_mb());
-  std::printf("  outputs: %s/{trajectory.tum, map.vdb, map.ply, traversability.png, report.json}\n", args.out.c_str());
+  std::printf("  outputs: %s/{trajectory.tum, map.vdb, map.ply, traversability.png, figures/, report.json, report.html}\n", args.out.c_str());
   return 0;
 }
 

@@ -2,4 +2,4 @@
 # and the top-down traversability image.
 file(GLOB SYLVA_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(sylva_pipeline ${SYLVA_PIPELINE_SOURCES})
-target_link_libraries(sylva_pipeline PUBLIC sylva_core sylva_io sylva_map)
+target_link_libraries(sylva_pipeline PUBLIC sylva_core sylva_io sylva_map sylva_viz)
