@@ -5,7 +5,7 @@ CMAKE_FLAGS ?=
 DATA ?= ../shared/data
 export CCACHE_DIR ?= $(HOME)/.ccache
 
-.PHONY: deps configure build test demo bench asan clean
+.PHONY: deps configure build test demo bench asan fuzz fuzz-configure sanitize-test clean
 
 deps:
 	@bash scripts/install-deps.sh
@@ -19,6 +19,30 @@ build: configure
 
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+	@$(MAKE) --no-print-directory sanitize-test
+
+# Issue 12: one clang build (CMakePresets.json: fuzz) with ASan + UBSan builds the libFuzzer targets
+# and the unit tests that do not run the CLI (those would pull the libtorch-heavy binary into it);
+# ctest runs those tests and a FUZZ_SMOKE_SECONDS smoke run of every fuzzer from its seed corpus.
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_SMOKE_SECONDS ?= 3
+SANITIZE_TESTS ?= test_lie test_point_cloud test_config test_file_util test_allocator test_kitti test_ply test_las \
+  test_pcd test_trajectory test_world test_imu test_lidar test_sequence test_trajectory_metrics test_odometry
+empty :=
+space := $(empty) $(empty)
+fuzz-configure: deps
+	@if [ ! -f $(FUZZ_DIR)/build.ninja ]; then cmake --preset fuzz -G Ninja -B $(FUZZ_DIR) >/dev/null; fi
+
+sanitize-test: fuzz-configure
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzzers $(SANITIZE_TESTS)
+	@cd $(FUZZ_DIR) && UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 FUZZ_SMOKE_SECONDS=$(FUZZ_SMOKE_SECONDS) \
+	  ctest --output-on-failure -j $(JOBS) -R '^($(subst $(space),|,$(SANITIZE_TESTS))|fuzz_smoke_.*)$$'
+
+# Every fuzzer (or FUZZ_TARGETS="ply las ...") FUZZ_SECONDS each; corpora grow in $(FUZZ_DIR)/fuzz/corpus.
+fuzz: fuzz-configure
+	@cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzzers
+	@fuzz/run_fuzz.sh $(FUZZ_DIR) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 # Simulates a backpack-forest sequence and runs the full system on it (sylva run), then shows what
 # sylva reads on real recordings (scripts/demo.sh; DEMO_FRAMES=N for another length).
@@ -37,4 +61,4 @@ asan: deps
 	@cd build-asan && ctest --output-on-failure -j $(JOBS)
 
 clean:
-	rm -rf $(BUILD_DIR) build-asan
+	rm -rf $(BUILD_DIR) build-asan $(FUZZ_DIR)

@@ -22,8 +22,11 @@ for t in "${targets[@]}"; do
   if [ "${SMOKE:-0}" = 1 ]; then corpus=$(mktemp -d); else corpus=$build/fuzz/corpus/$t; mkdir -p "$corpus"; fi
   log=$logs/$t.log
   start=$(date +%s.%N)
+  # fuzz/regressions/<target>: inputs that once failed (kept in git), replayed first every run.
+  regressions=$(dirname "$0")/regressions/$t
+  [ -d "$regressions" ] || regressions=
   "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$artifacts/$t-" "$corpus" "$seeds" >"$log" 2>&1
+    -artifact_prefix="$artifacts/$t-" "$corpus" "$seeds" $regressions >"$log" 2>&1
   rc=$?
   wall=$(echo "$(date +%s.%N) - $start" | bc)
   execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | awk '{print $2}')

@@ -7,6 +7,8 @@ set -euo pipefail
 PACKAGES=(
   # toolchain
   build-essential cmake ninja-build ccache pkg-config git
+  # the sanitizer + libFuzzer build of make test / make fuzz (issue 12)
+  clang libclang-rt-14-dev
   # core math, parallelism
   libeigen3-dev libtbb-dev
   # mapping: OpenVDB (+ Boost iostreams, Blosc, Imath it links)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -120,8 +121,19 @@ int run_sequence(const FuseArgs& a, const fusion::FusionConfig& cfg) {
   fs::create_directories(fs::path(a.out) / "fused");
   fs::create_directories(fs::path(a.out) / "overlay");
   Totals tot;
+  std::size_t fused_frames = 0;
+  std::vector<std::size_t> skipped;
   for (std::size_t k = 0; k < frames; ++k) {
-    fusion::SequenceFrame f = fusion::load_sequence_frame(a.input, meta, int(k), times, pose);
+    std::optional<fusion::SequenceFrame> loaded;
+    try {
+      loaded = fusion::load_sequence_frame(a.input, meta, int(k), times, pose);
+    } catch (const Error& e) {  // a missing or damaged image: the robot keeps going (issue 12)
+      std::fprintf(stderr, "sylva: warning: camera frame %zu skipped: %s\n", k, e.message().c_str());
+      skipped.push_back(k);
+      continue;
+    }
+    fusion::SequenceFrame& f = *loaded;
+    ++fused_frames;
     auto t0 = clock_type::now();
     const fusion::Segmentation seg = segmenter->segment(f.images);
     tot.t_segmentation.push_back(ms_since(t0));
@@ -140,7 +152,9 @@ int run_sequence(const FuseArgs& a, const fusion::FusionConfig& cfg) {
     if (a.progress) std::fprintf(stderr, "\rfuse: frame %zu/%zu", k + 1, frames);
   }
   if (a.progress) std::fprintf(stderr, "\n");
-  const json r = report(a, tot, frames, std::chrono::duration<double>(clock_type::now() - t_begin).count());
+  if (fused_frames == 0) throw Error("no camera frame could be read", a.input);
+  json r = report(a, tot, fused_frames, std::chrono::duration<double>(clock_type::now() - t_begin).count());
+  r["frames_skipped"] = {{"count", skipped.size()}, {"frames", skipped}};
   write_file_atomic((fs::path(a.out) / "report.json").string(), r.dump(2) + "\n");
   print_summary(r);
   return 0;

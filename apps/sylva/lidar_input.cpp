@@ -1,6 +1,7 @@
 #include "lidar_input.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 
@@ -27,7 +28,10 @@ LidarInput open_lidar_input(const std::string& path, const std::string& lidar_to
     in.T_base_lidar = io::from_pose_array(meta.lidar.T_base_lidar);
     in.T_base_imu = io::from_pose_array(meta.imu.T_base_imu);
     const fs::path imu = fs::path(path) / "imu.csv";
-    if (fs::exists(imu)) in.imu = io::read_imu_csv(imu.string());
+    std::size_t reordered = 0;
+    if (fs::exists(imu)) in.imu = io::read_imu_csv(imu.string(), &reordered);
+    if (reordered)
+      std::fprintf(stderr, "sylva: warning: %zu IMU samples out of time order in %s: sorted back\n", reordered, imu.c_str());
     const fs::path gt = fs::path(path) / "gt" / "poses_scan_end.tum";
     if (fs::exists(gt)) in.gt = gt.string();
   } else if (kind == io::FileKind::KittiSequence) {
@@ -49,6 +53,7 @@ LidarInput open_lidar_input(const std::string& path, const std::string& lidar_to
     // A ROS 2 bag: PointCloud2 scans, Imu samples and /tf_static extrinsics (sylva_ros).
     auto frames = std::make_shared<const ros::BagFrames>(ros::read_bag_frames(path, lidar_topic, imu_topic));
     for (const auto& note : frames->notes) std::fprintf(stderr, "sylva: note: %s\n", note.c_str());
+    for (const auto& w : frames->warnings) std::fprintf(stderr, "sylva: warning: %s\n", w.c_str());
     in.frames = frames->scan_messages.size();
     in.load_scan = [frames](std::size_t k) { return ros::decode_scan(*frames, k); };
     if (in.frames > 1) in.period = (frames->scan_stamps.back() - frames->scan_stamps.front()) / double(in.frames - 1);

@@ -184,6 +184,7 @@ int main(int argc, char** argv) {
   simulate->add_flag("--camera", sim.camera, "Also render camera images and class images");
   simulate->add_option("--lidar", sim.lidar, "Override the preset's LiDAR model")
       ->check(CLI::IsMember(sylva::sim::lidar_model_names()));
+  simulate->add_flag("--loop", sim.loop, "Drive the trail there and back for the whole run (long runs that revisit the area)");
 
   sylva::app::OdometryArgs od;
   CLI::App* odometry = app.add_subcommand("odometry", "LiDAR-inertial odometry (D4.4 §2): trajectory.tum + report.json");

@@ -7,6 +7,7 @@
 #include <functional>
 #include <future>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -24,6 +25,7 @@
 #include "sylva/ros/sequence_bag.hpp"
 #include "lidar_input.hpp"
 #include "report_util.hpp"
+#include "scan_gate.hpp"
 
 namespace sylva::app {
 namespace fs = std::filesystem;
@@ -51,15 +53,24 @@ int run_odometry(const OdometryArgs& args) {
   std::vector<double> t_odometry, t_total;
   std::size_t imu_next = 0, gaps = 0, gravity_frames = 0, iterations = 0;
   std::vector<double> rss_every_500;
+  ScanGate gate;
   // Per-frame diagnostics (docs/formats.md): what a user checks when a run goes wrong.
   std::string frames_csv = "frame,time_s,points,keypoints,iterations,correspondences,threshold_m,beta,imu_used,gravity_term,ms\n";
   // The next scan is read while this one registers (reading a PLY scan is ~10 % of a frame).
   std::future<PointCloud> next = std::async(std::launch::async, in.load_scan, std::size_t(0));
   for (std::size_t k = 0; k < in.frames; ++k) {
     const auto t0 = clock::now();
-    PointCloud scan = next.get();
+    std::optional<PointCloud> loaded;
+    std::string load_error;
+    try {
+      loaded = next.get();
+    } catch (const Error& e) {
+      load_error = e.message();
+    }
     if (k + 1 < in.frames) next = std::async(std::launch::async, in.load_scan, k + 1);
-    remove_non_finite(scan);
+    std::optional<PointCloud> admitted = gate.admit(k, std::move(loaded), load_error);  // bad scans: warn, skip
+    if (!admitted) continue;
+    PointCloud scan = std::move(*admitted);
     // IMU samples up to this scan's end.
     const double t_end = scan.stamp + (scan.has_time() ? *std::max_element(scan.time.begin(), scan.time.end()) : 0.0);
     std::vector<ImuSample> imu;
@@ -98,6 +109,7 @@ int run_odometry(const OdometryArgs& args) {
   report["sylva_version"] = SYLVA_VERSION;
   report["input"] = args.input;
   report["frames"] = in.frames;
+  report["frames_skipped"] = gate.report();
   report["timing_ms"] = {{"odometry", stats_ms(t_odometry)}, {"total", stats_ms(t_total)}};
   report["hz"] = double(in.frames) / wall_s;
   report["imu"] = {{"used", config.use_imu}, {"gap_frames", gaps}, {"gravity_term_frames", gravity_frames}};

@@ -19,6 +19,7 @@
 #include "grid_truth.hpp"
 #include "lidar_input.hpp"
 #include "report_util.hpp"
+#include "scan_gate.hpp"
 #include "scan_poses.hpp"
 #include "voxel_votes.hpp"
 #include "sylva/core/classes.hpp"
@@ -206,9 +207,12 @@ int run_run(const RunArgs& args) {
   io::Trajectory est;
   std::vector<double> t_evaluation, t_read, t_odometry, t_redeskew, t_classification, t_mapping, t_grid, t_total;
   std::size_t labelled_scans = 0, points = 0, processed = 0;
+  std::vector<double> rss_every_1000, map_mb_every_1000;  // bounded memory over long runs (issue 12)
 
   pipeline::BoundedQueue<Frame> to_classify(args.queue_capacity), to_map(args.queue_capacity);
   std::exception_ptr error_odometry, error_classify;
+  ScanGate gate;  // odometry thread only until joined
+  ImuGapWarning imu_gaps;
   const auto t_pipeline = clock_type::now();
 
   // Stage 1: read, LIO (D4.4 §2), re-deskew with the optimised start/end poses + range filter (§3).
@@ -219,8 +223,9 @@ int run_run(const RunArgs& args) {
         Frame f;
         f.index = k;
         f.t_in = clock_type::now();
-        PointCloud scan = in.load_scan(k);
-        remove_non_finite(scan);
+        std::optional<PointCloud> admitted = gate.admit(k, in.load_scan);  // bad scans: warn, skip
+        if (!admitted) continue;
+        PointCloud scan = std::move(*admitted);
         const auto [ts, te] = map::scan_time_span(scan);
         std::vector<ImuSample> imu;
         while (imu_next < in.imu.size() && in.imu[imu_next].t <= te + 1e-9) imu.push_back(in.imu[imu_next++]);
@@ -234,6 +239,7 @@ int run_run(const RunArgs& args) {
           const odometry::FrameResult r = lio.register_frame(scan, config.odometry.use_imu ? imu : std::vector<ImuSample>{});
           T_start = r.start_pose, T_end = r.pose;
           t_start = r.start_time, t_end = r.time;
+          imu_gaps.frame(k, r.time, r.imu_gap);
         }
         const auto t2 = clock_type::now();
         const PointCloud d = odometry::redeskew(transformed(scan, in.T_base_lidar), T_start, t_start, T_end, t_end, min_range,
@@ -337,6 +343,12 @@ int run_run(const RunArgs& args) {
       t_total.push_back(ms_between(f->t_in, clock_type::now()));
       points += f->cloud_L.size();
       ++processed;
+      if (processed % 1000 == 0) {
+        rss_every_1000.push_back(current_rss_mb()), map_mb_every_1000.push_back(vdb.memory_mb());
+        if (args.progress)
+          std::fprintf(stderr, "\nrun: frame %zu, RSS %.0f MB, map %.0f MB\n", processed, rss_every_1000.back(),
+                       map_mb_every_1000.back());
+      }
       if (args.progress) std::fprintf(stderr, "\rrun: frame %zu/%zu", processed, in.frames);
     }
   } catch (...) {
@@ -353,7 +365,8 @@ int run_run(const RunArgs& args) {
   if (error_classify) std::rethrow_exception(error_classify);
   const bool interrupted = g_stop.load();
   const double wall_s = std::chrono::duration<double>(clock_type::now() - t_pipeline).count();
-  if (processed == 0) throw Error("interrupted before the first frame was processed", args.input);
+  if (processed == 0)
+    throw Error(interrupted ? "interrupted before the first frame was processed" : "no scan could be processed", args.input);
   est.stamps.resize(processed), est.poses.resize(processed);
 
   // Outputs (each written atomically).
@@ -373,6 +386,8 @@ int run_run(const RunArgs& args) {
   report["input"] = args.input;
   report["frames"] = processed;
   report["frames_in_input"] = in.frames;
+  report["frames_skipped"] = gate.report();
+  report["imu_gap_frames"] = imu_gaps.frames();
   report["interrupted"] = interrupted;
   report["poses"] = args.poses;
   report["scores"] = args.scores;
@@ -421,6 +436,8 @@ int run_run(const RunArgs& args) {
     if (grid_truth) report["grid"].update(grid_truth->finish(args.out, t_first, t_last));
   }
   report["peak_rss_mb"] = peak_rss_mb();
+  report["rss_mb_every_1000_frames"] = rss_every_1000;
+  report["map_mb_every_1000_frames"] = map_mb_every_1000;
   write_file_atomic((out / "report.json").string(), report.dump(2) + "\n");
   viz::write_report_html(args.out, report, est, truth);
 

@@ -1,5 +1,6 @@
 #include "sylva/io/sequence.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -70,12 +71,13 @@ void write_imu_csv(const std::string& path, const std::vector<ImuSample>& sample
   write_file_atomic(path, out);
 }
 
-std::vector<ImuSample> read_imu_csv(const std::string& path) {
+std::vector<ImuSample> read_imu_csv(const std::string& path, std::size_t* reordered) {
   const std::string text = read_file(path);
   const auto lines = split_lines(text);
   if (lines.empty() || lines[0].substr(0, 2) != "t,") throw Error("imu.csv must start with the header t,ax,...", path);
   std::vector<ImuSample> out;
   out.reserve(lines.size());
+  double t_max = 0.0;
   for (std::size_t li = 1; li < lines.size(); ++li) {
     if (lines[li].empty()) continue;
     const std::string where = path + ":" + std::to_string(li + 1);
@@ -95,8 +97,17 @@ std::vector<ImuSample> read_imu_csv(const std::string& path) {
       s.acc[k] = parse_double(tok[1 + k], "acceleration", where);
       s.gyro[k] = parse_double(tok[4 + k], "angular rate", where);
     }
-    if (!out.empty() && !(s.t > out.back().t)) throw Error("IMU timestamps not increasing", where);
+    if (!out.empty() && !(s.t > t_max)) {  // not after every sample before it
+      if (!reordered) throw Error("IMU timestamps not increasing", where);
+      ++*reordered;
+    }
+    t_max = out.empty() ? s.t : std::max(t_max, s.t);
     out.push_back(s);
+  }
+  if (reordered && *reordered) {  // a driver's late samples: back into time order, repeats dropped
+    std::stable_sort(out.begin(), out.end(), [](const ImuSample& a, const ImuSample& b) { return a.t < b.t; });
+    out.erase(std::unique(out.begin(), out.end(), [](const ImuSample& a, const ImuSample& b) { return a.t == b.t; }),
+              out.end());
   }
   return out;
 }

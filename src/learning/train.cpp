@@ -52,6 +52,7 @@ torch::Tensor loss_of(const torch::Tensor& out, const VoxelScan& v, double sem_w
 
 Metrics validate(Classifier::Impl& impl, const std::vector<std::pair<std::string, int>>& frames) {
   impl.net->eval();
+  impl.refold();
   Metrics m;
   for (const auto& f : frames) {
     const Scan s = load_scan(f);
@@ -148,7 +149,8 @@ TrainResult train(const TrainRun& run) {
         model.save(best_path);
       }
       model.save(ckpt);
-      torch::save(opt, opt_path);
+      torch::save(opt, opt_path + ".tmp");  // temp + rename: a kill mid-save keeps the last state
+      std::filesystem::rename(opt_path + ".tmp", opt_path);
       write_file_atomic(state_path, nlohmann::json{{"iteration", it + 1}, {"best_val_miou", best}}.dump(2) + "\n");
     }
     log << it + 1 << "," << l << "," << val_cols << "," << secs << "\n";

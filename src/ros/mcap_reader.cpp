@@ -54,6 +54,17 @@ std::string_view decompress(std::string_view compression, std::string_view in, s
     return in;
   }
   if (size > (std::uint64_t(1) << 34)) throw Error("chunk claims an implausible size of " + std::to_string(size), where);
+  // Check the claimed size against the compressed bytes before allocating for it (fuzzing: a
+  // 2.5 kB file claimed 2.9 GB): zstd expands at most ~32768x (RLE blocks), LZ4 ~255x.
+  if (compression == "zstd") {
+    const unsigned long long n = ZSTD_getFrameContentSize(in.data(), in.size());  // first frame
+    if (n == ZSTD_CONTENTSIZE_ERROR) throw Error("zstd: the chunk does not start with a zstd frame", where);
+    if (n != ZSTD_CONTENTSIZE_UNKNOWN && n > size)
+      throw Error("zstd frame holds " + std::to_string(n) + " bytes, the chunk record says " + std::to_string(size), where);
+  }
+  const std::uint64_t max_ratio = compression == "zstd" ? 32768 : 256;
+  if (size / max_ratio > in.size())
+    throw Error("chunk claims " + std::to_string(size) + " bytes from " + std::to_string(in.size()) + " compressed bytes", where);
   if (size > cap) {
     try {
       buf.reset(new char[std::size_t(size)]);

@@ -1,6 +1,7 @@
 #include "sylva/ros/sequence_bag.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <numeric>
@@ -87,24 +88,31 @@ BagFrames read_bag_frames(const std::string& path, const std::string& lidar_topi
 
   std::map<std::string, std::pair<std::string, Transform>> parent;  // child -> (parent, T_parent_child)
   std::vector<std::pair<double, std::string>> scans;
+  std::map<std::string, std::size_t> damaged;  // per topic: messages that do not decode, skipped
   bag->read(topics, [&](const BagMessage& m) {
-    if (m.topic->name == f.lidar_topic) {
-      const Header h = decode_header(m.data, m.topic->name);
-      if (f.lidar_frame.empty()) f.lidar_frame = h.frame_id;
-      scans.emplace_back(to_seconds(h.stamp), std::string(m.data));
-    } else if (m.topic->name == f.imu_topic) {
-      const Imu msg = decode<Imu>(m.data, m.topic->name);
-      if (f.imu_frame.empty()) f.imu_frame = msg.header.frame_id;
-      ImuSample s;
-      s.t = to_seconds(msg.header.stamp);
-      s.acc = {msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z};
-      s.gyro = {msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z};
-      f.imu.push_back(s);
-    } else {
-      for (const auto& t : decode<TFMessage>(m.data, m.topic->name).transforms)
-        parent[t.child_frame_id] = {t.header.frame_id, t.transform};
+    try {
+      if (m.topic->name == f.lidar_topic) {
+        const Header h = decode_header(m.data, m.topic->name);
+        if (f.lidar_frame.empty()) f.lidar_frame = h.frame_id;
+        scans.emplace_back(to_seconds(h.stamp), std::string(m.data));
+      } else if (m.topic->name == f.imu_topic) {
+        const Imu msg = decode<Imu>(m.data, m.topic->name);
+        if (f.imu_frame.empty()) f.imu_frame = msg.header.frame_id;
+        ImuSample s;
+        s.t = to_seconds(msg.header.stamp);
+        s.acc = {msg.linear_acceleration.x, msg.linear_acceleration.y, msg.linear_acceleration.z};
+        s.gyro = {msg.angular_velocity.x, msg.angular_velocity.y, msg.angular_velocity.z};
+        f.imu.push_back(s);
+      } else {
+        for (const auto& t : decode<TFMessage>(m.data, m.topic->name).transforms)
+          parent[t.child_frame_id] = {t.header.frame_id, t.transform};
+      }
+    } catch (const Error&) {
+      ++damaged[m.topic->name];
     }
   });
+  for (const auto& [topic, n] : damaged)
+    f.warnings.push_back(std::to_string(n) + " damaged message(s) on " + topic + " skipped");
   if (scans.empty()) throw Error("topic " + f.lidar_topic + " holds no messages", path);
   std::stable_sort(scans.begin(), scans.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& [t, msg] : scans) {
@@ -112,6 +120,21 @@ BagFrames read_bag_frames(const std::string& path, const std::string& lidar_topi
     f.scan_messages.push_back(std::move(msg));
   }
   std::stable_sort(f.imu.begin(), f.imu.end(), [](const ImuSample& a, const ImuSample& b) { return a.t < b.t; });
+  // A topic that stops (a cable shaken loose): the run goes on with what is there; say so.
+  constexpr double kStopped = 1.0;  // s; ten scan periods of a 10 Hz lidar
+  if (!f.imu_topic.empty()) {
+    const double imu_end = f.imu.empty() ? -1e300 : f.imu.back().t, scan_end = f.scan_stamps.back();
+    char line[192];
+    if (imu_end < scan_end - kStopped) {
+      std::snprintf(line, sizeof line, "%s stops %.1f s before the last scan: constant-velocity prediction after it",
+                    f.imu_topic.c_str(), f.imu.empty() ? 0.0 : scan_end - imu_end);
+      f.warnings.push_back(line);
+    } else if (scan_end < imu_end - kStopped) {
+      std::snprintf(line, sizeof line, "%s stops %.1f s before the IMU: the run ends at its last scan", f.lidar_topic.c_str(),
+                    imu_end - scan_end);
+      f.warnings.push_back(line);
+    }
+  }
 
   // T_root_frame along /tf_static; the lidar's root is the base frame.
   auto chain = [&](const std::string& frame, std::string& root) {

@@ -166,6 +166,7 @@ SimulateSummary simulate_sequence(const SimulateOptions& opt, const std::functio
   Preset p = preset(opt.preset);
   const LidarModel lidar = lidar_model(opt.lidar.empty() ? p.lidar : opt.lidar);
   p.world.seed = opt.seed;
+  p.trajectory.loop = opt.loop;
 
   SimulateSummary sum;
   auto t0 = std::chrono::steady_clock::now();

@@ -237,7 +237,17 @@ PlatformTrajectory PlatformTrajectory::plan(const World& world, Platform platfor
     vc = T > 0.0 ? std::clamp(L / T, 0.5 * speed, speed) : speed;
     t_stop = ts + Tr + L / vc;
   }
+  // Loop: legs of ramp up, cruise, ramp down (C2, at rest at both ends), alternately out and back.
+  const bool loop = config.loop && speed > 0.0 && L >= speed * Tr;
+  const double T_leg = loop ? L / speed + Tr : 0.0;
+  if (loop) vc = speed, t_stop = -1.0;
   auto progress = [&](double t) {
+    if (loop) {
+      const double tau = std::max(0.0, t - ts);
+      const double leg = std::floor(tau / T_leg), r = tau - leg * T_leg;
+      const double s = std::clamp(vc * Tr * (smoothstep_integral(r / Tr) - smoothstep_integral((r - T_leg + Tr) / Tr)), 0.0, L);
+      return std::fmod(leg, 2.0) == 0.0 ? s : L - s;
+    }
     double s = vc * Tr * smoothstep_integral((t - ts) / Tr);
     if (t_stop >= 0.0) s -= vc * Tr * smoothstep_integral((t - t_stop + Tr) / Tr);
     return std::clamp(s, 0.0, L);
@@ -255,8 +265,9 @@ PlatformTrajectory PlatformTrajectory::plan(const World& world, Platform platfor
   // Control point j sits at time t_j = (j - 2) dt: points 0..K+2 lie at s = 0, so the
   // first K segments ([0, ts]) are exactly at rest.
   std::vector<Eigen::Vector3d> pos(n), rpy(n, Eigen::Vector3d::Zero());
+  std::vector<double> s_ctrl(n);
   for (int j = 0; j < n; ++j) {
-    const double s = progress((j - 2) * dt);
+    const double s = s_ctrl[j] = progress((j - 2) * dt);
     const Eigen::Vector2d tng = path.tangent(s);
     const Eigen::Vector2d xy = path.point(s) + wander(s) * Eigen::Vector2d(-tng.y(), tng.x());
     pos[j] = Eigen::Vector3d(xy.x(), xy.y(), world.terrain.height(xy.x(), xy.y()) + config.base_height_m);
@@ -268,7 +279,8 @@ PlatformTrajectory PlatformTrajectory::plan(const World& world, Platform platfor
   double yaw = std::atan2(t0.y(), t0.x());
   for (int j = 0; j < n; ++j) {
     if (j > K + 2) {
-      const Eigen::Vector2d d = (pos[std::min(j + 1, n - 1)] - pos[j - 1]).head<2>();
+      Eigen::Vector2d d = (pos[std::min(j + 1, n - 1)] - pos[j - 1]).head<2>();
+      if (s_ctrl[std::min(j + 1, n - 1)] < s_ctrl[j - 1]) d = -d;  // loop: backing along the trail
       if (d.norm() > 1e-6) yaw += wrap_pi(std::atan2(d.y(), d.x()) - yaw);
     }
     rpy[j].z() = yaw;

@@ -196,3 +196,27 @@ TEST(Mcap, RandomCorruptionNeverCrashes) {
   }
   EXPECT_GT(errors, 50u);
 }
+
+// Found by fuzz_mcap (issue 12): a chunk record claiming 2.9 GB for a few kB of zstd made the
+// reader allocate the claim. The claim is now checked against the compressed bytes first.
+TEST(Mcap, ChunkClaimingMoreThanItsBytesCanHoldIsAnError) {
+  TempDir dir;
+  for (const auto c : {McapCompression::Zstd, McapCompression::Lz4}) {
+    const std::string p = dir.file("b.mcap");
+    write_bag(p, c);
+    std::string b = slurp(p);
+    // The first record after the magic and the header is the first chunk (opcode 0x06):
+    // opcode, u64 length, u64 start, u64 end, then the u64 uncompressed size.
+    const sylva::io::ByteReader r(b, "b");
+    const std::size_t chunk = 8 + 1 + 8 + r.read<std::uint64_t>(9);
+    ASSERT_EQ(std::uint8_t(b[chunk]), 0x06);
+    const std::uint64_t claim = 2919304215ULL;
+    std::memcpy(b.data() + chunk + 1 + 8 + 16, &claim, 8);
+    const std::string msg = error_of([&] {
+      McapReader reader(b, "claim");
+      reader.read_messages({}, [](const McapChannel&, const McapMessage&) {});
+    });
+    EXPECT_NE(msg.find("2919304215"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("compressed bytes"), std::string::npos) << msg;  // rejected before allocating
+  }
+}

@@ -380,3 +380,40 @@ TEST(Plan, StopsAtEndOfShortTrail) {
   EXPECT_LT(end.velocity.norm(), 1e-9);  // at rest at the end
   EXPECT_LT(end.omega.norm(), 1e-9);
 }
+
+TEST(Plan, LoopDrivesTheTrailThereAndBack) {
+  World world = sloped_world();
+  world.trails[0].clear();
+  for (int i = 0; i <= 15; ++i) world.trails[0].emplace_back(-10.0 + i, 3.0);  // 15 m along +x
+  TrajectoryConfig cfg = config_for(Platform::Ugv);
+  cfg.loop = true;
+  const double duration = 80.0;
+  const PlatformTrajectory traj = PlatformTrajectory::plan(world, Platform::Ugv, cfg, duration, 2);
+  double max_speed = 0, max_x = -1e9, min_x = 1e9, max_yaw = 0, prev_vx = 0;
+  std::vector<std::pair<double, double>> turns;  // (x, speed) where the motion along x reverses
+  Eigen::Vector3d prev = traj.at(0.0).pose.translation();
+  for (double t = 0.0; t <= duration; t += 1e-3) {
+    const MotionState s = traj.at(t);
+    const Eigen::Vector3d p = s.pose.translation();
+    max_speed = std::max(max_speed, s.velocity.norm());
+    max_x = std::max(max_x, p.x()), min_x = std::min(min_x, p.x());
+    max_yaw = std::max(max_yaw, std::abs(s.pose.so3().log().z()));  // reverses without turning
+    EXPECT_LE((p - prev).norm(), 1.3 * cfg.speed_mps * 1e-3 + 1e-12);
+    if (std::abs(s.velocity.x()) > 1e-3) {
+      if (prev_vx != 0 && (prev_vx > 0) != (s.velocity.x() > 0)) turns.emplace_back(p.x(), s.velocity.norm());
+      prev_vx = s.velocity.x();
+    }
+    prev = p;
+  }
+  EXPECT_LE(max_speed, 1.3 * cfg.speed_mps);
+  EXPECT_LE(max_x, 5.0);
+  EXPECT_GE(min_x, -10.5);
+  EXPECT_LT(max_yaw, 0.2);
+  // Legs of ~14.5 m / 1.5 m/s + 2 s of ramps after 2 s standing: 6 reversals in 80 s, alternately at
+  // the far end and back at the start, slow there.
+  ASSERT_GE(turns.size(), 5u);
+  for (std::size_t i = 0; i < turns.size(); ++i) {
+    EXPECT_NEAR(turns[i].first, i % 2 == 0 ? 4.5 : -10.0, 0.6) << "turn " << i;
+    EXPECT_LT(turns[i].second, 0.2) << "turn " << i;
+  }
+}

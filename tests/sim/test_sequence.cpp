@@ -62,6 +62,14 @@ TEST(SequenceFormat, ImuCsvRoundTripAndErrors) {
             "IMU line has 6 values, expected 7 (" + dir.file("bad.csv") + ":2)");
   sylva::testing::spit(dir.file("order.csv"), "t,ax,ay,az,gx,gy,gz\n1,0,0,0,0,0,0\n0.5,0,0,0,0,0,0\n");
   EXPECT_NE(error_of([&] { io::read_imu_csv(dir.file("order.csv")); }).find("not increasing"), std::string::npos);
+  // Asked to repair (issue 12): sorted back into time order, a repeated stamp dropped, counted.
+  sylva::testing::spit(dir.file("late.csv"),
+                       "t,ax,ay,az,gx,gy,gz\n0.1,1,0,0,0,0,0\n0.3,3,0,0,0,0,0\n0.2,2,0,0,0,0,0\n0.3,9,0,0,0,0,0\n0.4,4,0,0,0,0,0\n");
+  std::size_t reordered = 0;
+  const auto late = io::read_imu_csv(dir.file("late.csv"), &reordered);
+  EXPECT_EQ(reordered, 2u);
+  ASSERT_EQ(late.size(), 4u);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(late[i].acc.x(), i + 1.0);  // 0.1 0.2 0.3 0.4, the first 0.3 kept
 }
 
 TEST(SequenceFormat, ScansStoreTimeAsNanoseconds) {

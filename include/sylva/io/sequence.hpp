@@ -101,6 +101,8 @@ CloudFile read_sequence_scan(const std::string& dir, int index);
 
 // imu.csv: header "t,ax,ay,az,gx,gy,gz", one sample a line, IMU frame, SI units.
 void write_imu_csv(const std::string& path, const std::vector<ImuSample>& samples);
-std::vector<ImuSample> read_imu_csv(const std::string& path);
+// Timestamps must increase; with `reordered` given, samples out of order are sorted back (repeated
+// stamps dropped) and counted there instead of being an error (issue 12: keep driving).
+std::vector<ImuSample> read_imu_csv(const std::string& path, std::size_t* reordered = nullptr);
 
 }  // namespace sylva::io

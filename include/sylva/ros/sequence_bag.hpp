@@ -35,6 +35,7 @@ struct BagFrames {
   SE3 T_base_lidar, T_base_imu;            // from /tf_static; identity when absent there
   std::string base_frame, lidar_frame, imu_frame;
   std::vector<std::string> notes;          // what was assumed (e.g. no /tf_static entry)
+  std::vector<std::string> warnings;       // damaged messages skipped, a topic that stops early
 };
 
 // Topics by name, or auto-detected by type (one candidate; several is an error listing them).

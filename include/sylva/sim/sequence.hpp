@@ -38,6 +38,7 @@ struct SimulateOptions {
   std::uint64_t seed = 1;
   bool camera = false;
   std::string lidar;  // overrides the preset's model when set
+  bool loop = false;   // drive the trail there and back (TrajectoryConfig::loop)
   std::string out;
 };
 

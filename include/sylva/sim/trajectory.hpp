@@ -33,6 +33,9 @@ struct TrajectoryConfig {
   double bob_amplitude_m = 0.0, bob_frequency_hz = 0.0;
   double yaw_sway_amplitude_rad = 0.0, yaw_sway_frequency_hz = 0.0;
   double max_yaw_rate = 1.0;  // rad/s, includes deliberate fast look-arounds for the backpack
+  // Drive the trail there and back until the duration ends (rest at each end, then reverse
+  // without turning): long runs that revisit the same area (issue 12, bounded memory).
+  bool loop = false;
 };
 
 // A C2 trajectory (cubic B-splines over position and roll/pitch/yaw, plus
