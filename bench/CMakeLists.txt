@@ -26,3 +26,9 @@ target_compile_definitions(sylva_bench_fusion PRIVATE SYLVA_SHARED_DATA="${SYLVA
 # Semantic grid merged-map update rate (issue 9, docs/RESULTS.md "Semantic grid").
 add_executable(sylva_bench_grid bench_grid.cpp)
 target_link_libraries(sylva_bench_grid PRIVATE sylva_grid sylva_map sylva_io)
+
+# Traversability network inference per scan by phase, peak RSS, KITTI IoU (issue 5, docs/RESULTS.md).
+add_executable(sylva_bench_learning bench_learning.cpp)
+target_link_libraries(sylva_bench_learning PRIVATE sylva_learning sylva_sim sylva_io TBB::tbb)
+target_compile_definitions(sylva_bench_learning PRIVATE SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}"
+                                                        SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

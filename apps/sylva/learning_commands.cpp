@@ -70,7 +70,7 @@ int run_classify(const ClassifyArgs& a) {
   for (int k = 0; k < n; ++k) {
     const PointCloud scan = io::read_sequence_scan(a.input, k).cloud;
     const learning::Classification c = clf.classify(scan);
-    total.push_back(c.total_ms), vox.push_back(c.voxelize_ms), net.push_back(c.network_ms);
+    total.push_back(c.total_ms), vox.push_back(c.voxelize_ms + c.maps_ms), net.push_back(c.network_ms + c.scores_ms);
     points += scan.size();
     char name[32];
     std::snprintf(name, sizeof name, "%06d.bin", k);

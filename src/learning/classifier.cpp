@@ -1,5 +1,6 @@
 #include "classifier_impl.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -45,31 +46,41 @@ std::vector<Eigen::Vector3f> to_float_points(const PointCloud& scan) {
 NetInput prepare(const std::vector<Eigen::Vector3f>& points, const std::uint16_t* labels, const NetConfig& cfg,
                  int levels) {
   NetInput in;
-  in.vox = voxelize(points, labels, cfg);
-  in.pyramid = build_pyramid(in.vox.coords, levels);
+  voxelize(points, labels, cfg, in.vox);
+  build_pyramid(in.vox.grid, levels, in.pyramid);
   in.feats = torch::from_blob(in.vox.feats.data(), {in.vox.size(), kInFeatures}, torch::kFloat32);
   return in;
 }
 
 Classification predict(const Classifier::Impl& impl, const std::vector<Eigen::Vector3f>& points) {
-  torch::InferenceMode guard;
+  const std::lock_guard<std::mutex> lock(impl.mutex);
+  Classifier::Impl::Scratch& s = impl.scratch;
   const auto t0 = std::chrono::steady_clock::now();
   Classification c;
-  NetInput in = prepare(points, nullptr, impl.cfg, impl.net->levels());
-  c.voxels = in.vox.size();
+  voxelize(points, nullptr, impl.cfg, s.vox);
+  c.voxels = s.vox.size();
   c.voxelize_ms = ms_since(t0);
-  const auto t1 = std::chrono::steady_clock::now();
+  auto t = std::chrono::steady_clock::now();
+  build_pyramid(s.vox.grid, impl.net->levels(), s.pyramid);
+  c.maps_ms = ms_since(t);
   c.score.assign(points.size(), std::numeric_limits<float>::quiet_NaN());
   c.label.assign(points.size(), kIgnore);
   if (c.voxels > 0) {
-    const torch::Tensor out = impl.net->forward(in.feats, in.pyramid);
-    c.network_ms = ms_since(t1);
-    const torch::Tensor score = torch::sigmoid(out.select(1, 0)).contiguous();
-    const torch::Tensor label = out.slice(1, 1).argmax(1).to(torch::kUInt8).contiguous();
-    const float* s = score.data_ptr<float>();
-    const std::uint8_t* l = label.data_ptr<std::uint8_t>();
+    t = std::chrono::steady_clock::now();
+    infer(impl.folded, s.vox.feats.data(), s.pyramid, s.buf, s.out);
+    c.network_ms = ms_since(t);
+    t = std::chrono::steady_clock::now();
+    const int stride = impl.folded.head1.cout;
+    s.score.resize(c.voxels);
+    s.label.resize(c.voxels);
+    for (int v = 0; v < c.voxels; ++v) {
+      const float* o = &s.out[std::size_t(v) * stride];
+      s.score[v] = 1.f / (1.f + std::exp(-o[0]));
+      s.label[v] = std::uint8_t(std::max_element(o + 1, o + 1 + kNumLabels) - (o + 1));
+    }
     for (std::size_t i = 0; i < points.size(); ++i)  // voxel-to-point
-      if (const int v = in.vox.point_voxel[i]; v >= 0) c.score[i] = s[v], c.label[i] = l[v];
+      if (const int v = s.vox.point_voxel[i]; v >= 0) c.score[i] = s.score[v], c.label[i] = s.label[v];
+    c.scores_ms = ms_since(t);
   }
   c.total_ms = ms_since(t0);
   return c;
@@ -78,6 +89,7 @@ Classification predict(const Classifier::Impl& impl, const std::vector<Eigen::Ve
 Classifier::Classifier(const NetConfig& cfg) : impl_(std::make_unique<Impl>(cfg)) {
   configure_threads();
   impl_->net->eval();
+  impl_->refold();
 }
 Classifier::~Classifier() = default;
 Classifier::Classifier(Classifier&&) noexcept = default;
@@ -101,6 +113,7 @@ Classifier Classifier::load(const std::string& path) {
     Classifier c(cfg);
     c.impl_->net->load(archive);
     c.impl_->net->eval();
+    c.impl_->refold();
     return c;
   } catch (const c10::Error& e) {
     throw Error(std::string("cannot read model: ") + e.what_without_backtrace(), path);

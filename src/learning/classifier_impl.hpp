@@ -1,7 +1,10 @@
 #pragma once
 // Shared by classifier.cpp and train.cpp (torch inside src/learning only).
+#include <mutex>
+
 #include <torch/torch.h>
 
+#include "inference.hpp"
 #include "kernel_map.hpp"
 #include "network.hpp"
 #include "sylva/learning/classifier.hpp"
@@ -12,7 +15,20 @@ namespace sylva::learning {
 struct Classifier::Impl {
   NetConfig cfg;
   mutable MinkUNet net;  // forward is non-const in torch
+  FoldedNet folded;      // net's weights for predict(): refold() whenever they change
   explicit Impl(const NetConfig& c) : cfg(c), net(c) {}
+  void refold() { folded = fold(*net); }
+
+  // One scan's buffers, reused by the next (page faults cost ~6 us each here); one scan at a time.
+  struct Scratch {
+    VoxelScan vox;
+    Pyramid pyramid;
+    InferenceBuffers buf;
+    std::vector<float> out, score;
+    std::vector<std::uint8_t> label;
+  };
+  mutable Scratch scratch;
+  mutable std::mutex mutex;
 };
 
 // A scan ready for the network: voxels, their pyramid (kernel maps cached per scale), features.
@@ -26,7 +42,7 @@ NetInput prepare(const std::vector<Eigen::Vector3f>& points, const std::uint16_t
 
 std::vector<Eigen::Vector3f> to_float_points(const PointCloud& scan);
 
-// Eval-mode prediction of points (sensor frame).
+// Eval-mode prediction of points (sensor frame) with the folded network.
 Classification predict(const Classifier::Impl& impl, const std::vector<Eigen::Vector3f>& points);
 
 }  // namespace sylva::learning

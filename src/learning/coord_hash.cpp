@@ -6,7 +6,7 @@ namespace sylva::learning {
 
 void CoordHash::reset(std::size_t expected) {
   const std::size_t cap = std::bit_ceil(std::max<std::size_t>(16, 2 * expected));
-  keys_.assign(cap, kEmpty);
+  keys_.assign(cap, kEmpty);  // keeps the capacity of an earlier scan (no page faults)
   rows_.assign(cap, -1);
   mask_ = cap - 1;
   shift_ = 64 - std::countr_zero(cap);

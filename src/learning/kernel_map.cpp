@@ -1,12 +1,13 @@
 #include "kernel_map.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 namespace sylva::learning {
 
-Level make_level(const std::vector<int>& coords, std::vector<std::int32_t>* row_of_input) {
-  Level level;
+void make_level(const std::vector<int>& coords, Level& level, std::vector<std::int32_t>* row_of_input) {
   const std::size_t n = coords.size() / 3;
+  level.coords.clear();
   level.table.reset(n);
   if (row_of_input) row_of_input->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -15,46 +16,57 @@ Level make_level(const std::vector<int>& coords, std::vector<std::int32_t>* row_
     if (row == level.size()) level.coords.insert(level.coords.end(), c, c + 3);
     if (row_of_input) (*row_of_input)[i] = row;
   }
+}
+
+Level make_level(const std::vector<int>& coords, std::vector<std::int32_t>* row_of_input) {
+  Level level;
+  make_level(coords, level, row_of_input);
   return level;
 }
 
-KernelMap submanifold_map(const Level& level) {
-  KernelMap m;
+void submanifold_map(const Level& level, KernelMap& m) {
   m.n_in = m.n_out = level.size();
   m.K = 27;
+  m.symmetric = true;
+  m.nbr_t.clear();
   m.nbr.assign(std::size_t(m.n_out) * 27, -1);
+  // Query 13 offsets and fill their mirrors: i feeds o through k iff o feeds i through 26 - k
+  // (docs/performance-notes.md). Each mirror element has one writer, so the fill is race-free.
   tbb::parallel_for(tbb::blocked_range<int>(0, m.n_out, 1024), [&](const tbb::blocked_range<int>& r) {
     for (int o = r.begin(); o < r.end(); ++o) {
       const int* c = &level.coords[3 * std::size_t(o)];
       std::int32_t* row = &m.nbr[std::size_t(o) * 27];
-      // Centre is the voxel itself; the other 26 come in symmetric pairs (k, 26 - k).
+      std::uint64_t keys[13];
+      for (int k = 0; k < 13; ++k) {  // issue the 13 cache misses together, then probe
+        keys[k] = pack_coord(c[0] + k / 9 - 1, c[1] + (k / 3) % 3 - 1, c[2] + k % 3 - 1);
+        level.table.prefetch(keys[k]);
+      }
       for (int k = 0; k < 13; ++k) {
-        const int dx = k / 9 - 1, dy = (k / 3) % 3 - 1, dz = k % 3 - 1;
-        row[k] = level.table.find(pack_coord(c[0] + dx, c[1] + dy, c[2] + dz));
+        const std::int32_t i = level.table.find(keys[k]);
+        if (i < 0) continue;
+        row[k] = i;
+        m.nbr[std::size_t(i) * 27 + 26 - k] = o;
       }
       row[13] = o;
-      for (int k = 14; k < 27; ++k) {
-        const int dx = k / 9 - 1, dy = (k / 3) % 3 - 1, dz = k % 3 - 1;
-        row[k] = level.table.find(pack_coord(c[0] + dx, c[1] + dy, c[2] + dz));
-      }
     }
   });
-  // Submanifold maps are symmetric: i feeds o through k iff o feeds i through 26 - k.
-  m.nbr_t.resize(m.nbr.size());
-  for (std::size_t o = 0; o < std::size_t(m.n_out); ++o)
-    for (int k = 0; k < 27; ++k) m.nbr_t[o * 27 + k] = m.nbr[o * 27 + 26 - k];
+}
+
+KernelMap submanifold_map(const Level& level) {
+  KernelMap m;
+  submanifold_map(level, m);
   return m;
 }
 
-KernelMap downsample_map(const Level& fine, Level* coarse) {
-  std::vector<int> half(fine.coords.size());
+void downsample_map(const Level& fine, Level& coarse, KernelMap& m, std::vector<int>& half,
+                    std::vector<std::int32_t>& parent) {
+  half.resize(fine.coords.size());
   for (std::size_t j = 0; j < half.size(); ++j) half[j] = floor_half(fine.coords[j]);
-  std::vector<std::int32_t> parent;
-  *coarse = make_level(half, &parent);
-  KernelMap m;
+  make_level(half, coarse, &parent);
   m.n_in = fine.size();
-  m.n_out = coarse->size();
+  m.n_out = coarse.size();
   m.K = 8;
+  m.symmetric = false;
   m.nbr.assign(std::size_t(m.n_out) * 8, -1);
   m.nbr_t.assign(std::size_t(m.n_in) * 8, -1);
   for (int i = 0; i < m.n_in; ++i) {
@@ -63,15 +75,35 @@ KernelMap downsample_map(const Level& fine, Level* coarse) {
     m.nbr[std::size_t(parent[i]) * 8 + k] = i;
     m.nbr_t[std::size_t(i) * 8 + k] = parent[i];
   }
+}
+
+KernelMap downsample_map(const Level& fine, Level* coarse) {
+  KernelMap m;
+  std::vector<int> half;
+  std::vector<std::int32_t> parent;
+  downsample_map(fine, *coarse, m, half, parent);
   return m;
+}
+
+void build_pyramid(Level& level0, int num_levels, Pyramid& p) {
+  p.levels.resize(num_levels);
+  p.sub.resize(num_levels);
+  p.down.resize(std::max(0, num_levels - 1));
+  std::swap(p.levels[0], level0);
+  // The down maps are serial hash inserts; the submanifold map of the finest level (the largest)
+  // runs beside them.
+  tbb::parallel_invoke([&] { submanifold_map(p.levels[0], p.sub[0]); },
+                       [&] {
+                         for (int l = 0; l + 1 < num_levels; ++l)
+                           downsample_map(p.levels[l], p.levels[l + 1], p.down[l], p.scratch_coords, p.scratch_rows);
+                       });
+  for (int l = 1; l < num_levels; ++l) submanifold_map(p.levels[l], p.sub[l]);
 }
 
 Pyramid build_pyramid(const std::vector<int>& coords0, int num_levels) {
   Pyramid p;
-  p.levels.resize(num_levels);
-  p.levels[0] = make_level(coords0, nullptr);
-  for (int l = 0; l + 1 < num_levels; ++l) p.down.push_back(downsample_map(p.levels[l], &p.levels[l + 1]));
-  for (int l = 0; l < num_levels; ++l) p.sub.push_back(submanifold_map(p.levels[l]));
+  Level level0 = make_level(coords0, nullptr);
+  build_pyramid(level0, num_levels, p);
   return p;
 }
 

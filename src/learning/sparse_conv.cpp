@@ -9,7 +9,9 @@ using torch::autograd::AutogradContext;
 using torch::autograd::tensor_list;
 
 const std::int32_t* fwd_table(const KernelMap& m, bool transposed) { return transposed ? m.nbr_t.data() : m.nbr.data(); }
-const std::int32_t* bwd_table(const KernelMap& m, bool transposed) { return transposed ? m.nbr.data() : m.nbr_t.data(); }
+const std::int32_t* bwd_table(const KernelMap& m, bool transposed) {
+  return transposed || m.symmetric ? m.nbr.data() : m.nbr_t.data();
+}
 int fwd_rows(const KernelMap& m, bool transposed) { return transposed ? m.n_in : m.n_out; }
 int bwd_rows(const KernelMap& m, bool transposed) { return transposed ? m.n_out : m.n_in; }
 
@@ -39,8 +41,9 @@ struct SparseConvFn : torch::autograd::Function<SparseConvFn> {
     const int K = map->K, cin = int(w.size(1)), cout = int(w.size(2));
     torch::Tensor gx, gw;
     if (x.requires_grad()) {
-      // d x[i] = sum_k g[out(i, k)] @ w[k]^T: the same fused kernel over the transposed table.
-      const torch::Tensor wt = w.transpose(1, 2).contiguous();
+      // d x[i] = sum_k g[out(i, k)] @ w[k]^T: the same fused kernel over the transposed table; a
+      // symmetric map is its own transpose with the offsets reversed (out(i, k) = nbr[i][K-1-k]).
+      const torch::Tensor wt = (map->symmetric ? w.flip(0) : w).transpose(1, 2).contiguous();
       gx = torch::empty_like(x);
       if (x.size(0) > 0) gather_gemm(g.data_ptr<float>(), cout, wt.data_ptr<float>(), cin, bwd_table(*map, transposed),
                                      bwd_rows(*map, transposed), K, gx.data_ptr<float>());
@@ -58,6 +61,7 @@ torch::Tensor sparse_conv(const torch::Tensor& x, const torch::Tensor& w, const 
   TORCH_CHECK(x.dim() == 2 && w.dim() == 3 && x.size(1) == w.size(1) && w.size(0) == map.K, "sparse_conv: bad shapes");
   TORCH_CHECK(x.size(0) == (transposed ? map.n_out : map.n_in), "sparse_conv: rows do not match the map");
   TORCH_CHECK(x.scalar_type() == torch::kFloat32, "sparse_conv: float32 only");
+  TORCH_CHECK(!(transposed && map.symmetric), "sparse_conv: a symmetric map is not transposed");
   return SparseConvFn::apply(x, w, &map, transposed);
 }
 

@@ -15,7 +15,9 @@ struct Classification {
   std::vector<float> score;          // per point, NaN outside the range gate
   std::vector<std::uint8_t> label;   // per point Label4, kIgnore outside the range gate
   int voxels = 0;
-  double voxelize_ms = 0, network_ms = 0, total_ms = 0;
+  // Phases (bench/bench_learning.cpp): voxelisation, kernel maps of all scales, network,
+  // voxel-to-point scores; total is wall time from points to per-point scores.
+  double voxelize_ms = 0, maps_ms = 0, network_ms = 0, scores_ms = 0, total_ms = 0;
 };
 
 class Classifier {

@@ -29,10 +29,13 @@ class CoordHash {
       h = (h + 1) & mask_;
     }
   }
+  // Brings the key's first probe into cache (kernel maps look up 13 neighbours at a time).
+  void prefetch(std::uint64_t key) const { __builtin_prefetch(&keys_[slot(key)]); }
 
  private:
   static constexpr std::uint64_t kEmpty = ~std::uint64_t(0);
   std::size_t slot(std::uint64_t key) const { return std::size_t((key * 0x9E3779B97F4A7C15ull) >> shift_) & mask_; }
+  // Keys apart from rows: most kernel-map lookups miss and touch only the (smaller) key array.
   std::vector<std::uint64_t> keys_;
   std::vector<std::int32_t> rows_;
   std::size_t mask_ = 0;
