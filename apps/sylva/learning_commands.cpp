@@ -8,13 +8,17 @@
 #include <nlohmann/json.hpp>
 
 #include "report_util.hpp"
+#include "scan_poses.hpp"
 #include "sylva/core/config.hpp"
 #include "sylva/core/error.hpp"
 #include "sylva/core/file_util.hpp"
+#include "sylva/io/cloud_io.hpp"
 #include "sylva/io/sequence.hpp"
 #include "sylva/learning/classifier.hpp"
+#include "sylva/learning/label_transfer.hpp"
 #include "sylva/learning/labels.hpp"
 #include "sylva/learning/train.hpp"
+#include "sylva/map/scan_input.hpp"
 
 namespace sylva::app {
 namespace fs = std::filesystem;
@@ -106,6 +110,51 @@ int run_classify(const ClassifyArgs& a) {
   std::printf("sylva classify: %d scans, mIoU %.1f, traversability accuracy %.1f %%, %.1f ms/scan -> %s\n", n,
               metrics.miou(), metrics.traversability_accuracy(), rep["timing_ms"]["total"].value("mean", 0.0),
               a.out.c_str());
+  return 0;
+}
+
+int run_label_transfer(const LabelTransferArgs& a) {
+  if (!(a.max_distance > 0)) throw Error("--max-distance must be positive");
+  const PointCloud aggregate = io::read_cloud(a.cloud).cloud;
+  if (!aggregate.has_label()) throw Error("the aggregated cloud has no per-point labels", a.cloud);
+  if (!io::is_sequence_dir(a.input)) throw Error("not a sylva sequence", a.input);
+  const io::SequenceMeta meta = io::read_sequence_meta(a.input);
+  const int n = a.frames > 0 ? std::min(a.frames, meta.frames) : meta.frames;
+  const SE3 T_base_lidar = io::from_pose_array(meta.lidar.T_base_lidar);
+  ScanPoses poses(a.input, meta, a.poses);
+  const learning::LabelIndex index(aggregate, a.max_distance);
+  fs::create_directories(fs::path(a.out) / "labels");
+  // Agreement with the scans' own labels where they have them (the simulator's truth).
+  std::uint64_t points = 0, transferred = 0, compared = 0, agree = 0;
+  for (int k = 0; k < n; ++k) {
+    const PointCloud scan = io::read_sequence_scan(a.input, k).cloud;
+    const auto [T_start, T_end] = poses.next(scan);
+    // min_range 0: every point kept, in scan order (D4.4 §3 re-deskew to the world frame).
+    const map::WorldScan w = map::world_scan(scan, T_base_lidar, T_start, T_end, 0.0);
+    if (w.points.size() != scan.size()) throw Error("scan points lost on the way to the world frame", a.input);
+    const std::vector<std::uint16_t> labels = index.transfer(w.points);
+    char name[32];
+    std::snprintf(name, sizeof name, "%06d.bin", k);
+    write_file_atomic((fs::path(a.out) / "labels" / name).string(),
+                      std::string_view(reinterpret_cast<const char*>(labels.data()), labels.size() * sizeof(std::uint16_t)));
+    points += labels.size();
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      if (labels[i] == 0) continue;
+      ++transferred;
+      if (scan.has_label() && scan.label[i] != 0) ++compared, agree += labels[i] == scan.label[i];
+    }
+    if (a.progress) std::fprintf(stderr, "\rlabel-transfer %d/%d   ", k + 1, n);
+  }
+  if (a.progress) std::fprintf(stderr, "\n");
+  const auto ratio = [](std::uint64_t x, std::uint64_t y) { return y ? nlohmann::json(double(x) / double(y)) : nlohmann::json(nullptr); };
+  nlohmann::json rep = {{"cloud", a.cloud}, {"input", a.input}, {"poses", a.poses}, {"max_distance_m", a.max_distance},
+                        {"scans", n}, {"points", points}, {"aggregate_points", aggregate.size()},
+                        {"label_transfer", {{"coverage", ratio(transferred, points)},
+                                            {"agreement", ratio(agree, compared)}, {"points_compared", compared}}}};
+  write_file_atomic((fs::path(a.out) / "report.json").string(), rep.dump(2) + "\n");
+  std::printf("sylva label-transfer: %d scans, %.1f %% of points labelled", n, points ? 100.0 * double(transferred) / double(points) : 0.0);
+  if (compared) std::printf(", %.2f %% agree with the scans' labels", 100.0 * double(agree) / double(compared));
+  std::printf(" -> %s\n", a.out.c_str());
   return 0;
 }
 

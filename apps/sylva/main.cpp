@@ -243,6 +243,16 @@ int main(int argc, char** argv) {
   classify->add_option("--out", cl.out, "Output directory")->required();
   classify->add_option("--frames", cl.frames, "Classify only the first N scans")->check(CLI::NonNegativeNumber);
 
+  sylva::app::LabelTransferArgs lt;
+  CLI::App* label_transfer = app.add_subcommand(
+      "label-transfer", "Labels of an aggregated labelled cloud onto a sequence's raw scans by their poses (D4.4 §3)");
+  label_transfer->add_option("CLOUD", lt.cloud, "Aggregated labelled cloud, world frame (PLY/PCD/LAS with labels)")->required();
+  label_transfer->add_option("INPUT", lt.input, "sylva sequence")->required();
+  label_transfer->add_option("--out", lt.out, "Output directory: labels/NNNNNN.bin (uint16 per point), report.json")->required();
+  label_transfer->add_option("--poses", lt.poses, "gt (the simulator's) or a TUM file of base poses")->capture_default_str();
+  label_transfer->add_option("--max-distance", lt.max_distance, "Nearest-neighbour distance limit (m)")->capture_default_str();
+  label_transfer->add_option("--frames", lt.frames, "Only the first N scans")->check(CLI::NonNegativeNumber);
+
   sylva::app::GridArgs gr;
   CLI::App* grid = app.add_subcommand("grid", "Semantic-geometric grid (Overcoming Nature §IV): layers, merged map + report.json");
   grid->add_option("INPUT", gr.input, "sylva sequence")->required();
@@ -332,6 +342,10 @@ int main(int argc, char** argv) {
     if (*classify) {
       cl.progress = !quiet && (progress || isatty(2));
       return sylva::app::run_classify(cl);
+    }
+    if (*label_transfer) {
+      lt.progress = !quiet && (progress || isatty(2));
+      return sylva::app::run_label_transfer(lt);
     }
     if (*grid) {
       gr.progress = !quiet && (progress || isatty(2));

@@ -9,7 +9,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "sylva/io/cloud_io.hpp"
 #include "sylva/io/sequence.hpp"
+#include "sylva/io/trajectory.hpp"
+#include "sylva/map/scan_input.hpp"
 #include "sylva_testing.hpp"
 
 using sylva::testing::sylva_cli;
@@ -57,4 +60,51 @@ TEST(LearningCli, SummaryPrintsParameterCount) {
 TEST(LearningCli, MissingModelIsOneLineError) {
   sylva::testing::TempDir dir;
   EXPECT_EQ(sylva_cli("classify " + dir.file("nothing") + " --model " + dir.file("no.pt") + " --out " + dir.file("o"), dir), 1);
+}
+
+// D4.4 §3 label transfer on simulated data: an aggregate of the odd scans (true labels, moved to the
+// world by the simulator's poses) labels all scans; on the even scans, which the aggregate never
+// saw, the transferred labels must agree with the simulator's true per-scan labels.
+TEST(LearningCli, LabelTransferAgreesWithTrueLabels) {
+  sylva::testing::TempDir dir;
+  const std::string seq = dir.file("seq"), out = dir.file("lt");
+  ASSERT_EQ(sylva_cli("simulate --preset ugv-trail --lidar vlp16 --frames 6 --seed 8 --out " + seq, dir), 0);
+  const auto meta = sylva::io::read_sequence_meta(seq);
+  const auto gt = sylva::io::read_tum(seq + "/gt/poses_imu.tum");
+  const sylva::SE3 T_bl = sylva::io::from_pose_array(meta.lidar.T_base_lidar);
+  sylva::PointCloud aggregate;
+  for (int k = 1; k < meta.frames; k += 2) {
+    const auto scan = sylva::io::read_sequence_scan(seq, k).cloud;
+    const auto [t0, t1] = sylva::map::scan_time_span(scan);
+    const auto w = sylva::map::world_scan(scan, T_bl, sylva::map::pose_at(gt.stamps, gt.poses, t0),
+                                          sylva::map::pose_at(gt.stamps, gt.poses, t1), 0.0);
+    aggregate.xyz.insert(aggregate.xyz.end(), w.points.begin(), w.points.end());
+    aggregate.label.insert(aggregate.label.end(), w.labels.begin(), w.labels.end());
+  }
+  sylva::io::write_cloud(dir.file("aggregate.ply"), aggregate);
+  ASSERT_EQ(sylva_cli("label-transfer " + dir.file("aggregate.ply") + " " + seq + " --out " + out + " --max-distance 0.2", dir), 0)
+      << sylva::testing::slurp(dir.file("log"));
+  std::uint64_t compared = 0, agree = 0;
+  for (int k = 0; k < meta.frames; k += 2) {
+    const auto scan = sylva::io::read_sequence_scan(seq, k).cloud;
+    char name[32];
+    std::snprintf(name, sizeof name, "/labels/%06d.bin", k);
+    const std::string bytes = sylva::testing::slurp(out + name);
+    ASSERT_EQ(bytes.size(), scan.size() * sizeof(std::uint16_t));
+    const auto* l = reinterpret_cast<const std::uint16_t*>(bytes.data());
+    for (std::size_t i = 0; i < scan.size(); ++i)
+      if (l[i] != 0 && scan.label[i] != 0) ++compared, agree += l[i] == scan.label[i];
+  }
+  const double agreement = double(agree) / double(compared);
+  std::printf("label transfer onto unseen scans: %.4f agreement over %llu points\n", agreement,
+              (unsigned long long)compared);
+  EXPECT_GT(compared, 5000u);
+  EXPECT_GT(agreement, 0.9);
+  const auto rep = nlohmann::json::parse(sylva::testing::slurp(out + "/report.json"));
+  EXPECT_GT(rep["label_transfer"]["coverage"].get<double>(), 0.3);
+  // A cloud without labels is one error line, not an empty labelling.
+  sylva::PointCloud bare;
+  bare.xyz = aggregate.xyz;
+  sylva::io::write_cloud(dir.file("bare.ply"), bare);
+  EXPECT_EQ(sylva_cli("label-transfer " + dir.file("bare.ply") + " " + seq + " --out " + dir.file("lt2"), dir), 1);
 }
