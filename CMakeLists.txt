@@ -64,6 +64,7 @@ add_subdirectory(src/learning)
 add_subdirectory(src/viz)
 add_subdirectory(src/pipeline)
 add_subdirectory(apps/sylva)
+add_subdirectory(web)
 
 if(SYLVA_BUILD_TESTS)
   enable_testing()

@@ -26,8 +26,8 @@ PACKAGES=(
   libsqlite3-dev libzstd-dev liblz4-dev libpng-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev liboctomap-dev
-  # The viewer's browser test (issue 11) adds chromium and uses the machine's node/npm;
-  # it is not listed here yet because nothing uses it.
+  # the viewer's end-to-end browser test (issue 11, test_viz_browser; node/npm are the machine's)
+  chromium
 )
 
 missing=()

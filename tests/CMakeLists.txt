@@ -99,5 +99,10 @@ file(GLOB SYLVA_VIZ_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/viz/test
 foreach(t ${SYLVA_VIZ_TESTS})
   get_filename_component(name ${t} NAME_WE)
   sylva_add_test(${name} ${t} sylva_viz sylva_io nlohmann_json::nlohmann_json)
-  add_dependencies(${name} sylva)  # the CLI and browser tests run the binary
+  add_dependencies(${name} sylva sylva_web)  # the CLI and browser tests run the binary and its page
 endforeach()
+set(SYLVA_VIZ_JS_DIR ${CMAKE_BINARY_DIR}/viz-js)
+add_test(NAME viz_js_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viz/js/setup.sh ${CMAKE_CURRENT_SOURCE_DIR}/viz/js ${SYLVA_VIZ_JS_DIR})
+set_tests_properties(viz_js_setup PROPERTIES FIXTURES_SETUP viz_js TIMEOUT 300)
+target_compile_definitions(test_viz_browser PRIVATE SYLVA_VIZ_JS_DIR="${SYLVA_VIZ_JS_DIR}")
+set_tests_properties(test_viz_browser PROPERTIES FIXTURES_REQUIRED viz_js)

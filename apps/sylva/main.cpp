@@ -18,6 +18,7 @@
 #include "map_command.hpp"
 #include "odometry_command.hpp"
 #include "run_command.hpp"
+#include "view_command.hpp"
 #include "sylva/eval/trajectory_metrics.hpp"
 #include "sylva/io/cloud_io.hpp"
 #include "sylva/io/info.hpp"
@@ -226,6 +227,13 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
+  sylva::app::ViewArgs vw;
+  CLI::App* view = app.add_subcommand("view", "Serve a 3D viewer of an output directory on 127.0.0.1 (three.js page, Ctrl-C to stop)");
+  view->add_option("DIR", vw.dir, "Output directory of sylva run, map or grid")->required();
+  view->add_option("--port", vw.port, "TCP port on 127.0.0.1 (0: any free port)")->capture_default_str();
+  view->add_option("--max-points", vw.max_points, "Map points sent at most (voxel-decimated beyond)")->capture_default_str();
+  view->add_option("--web", vw.web, "The viewer page's folder (default: viewer/ beside the binary)");
+
   sylva::app::TrainArgs tr;
   CLI::App* train = app.add_subcommand("train", "Train the sparse traversability network (D4.4 §3): model.pt + log.csv");
   train->add_option("--train", tr.train, "Training sylva sequences");
@@ -359,6 +367,7 @@ int main(int argc, char** argv) {
       od.progress = !quiet && (progress || isatty(2));
       return sylva::app::run_odometry(od);
     }
+    if (*view) return sylva::app::run_view(vw);
     if (*simulate) return run_simulate(sim, !quiet && (progress || isatty(2)));
   } catch (const sylva::Error& e) {
     std::cerr << "sylva: error: " << e.message() << "\n";

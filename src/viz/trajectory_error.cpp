@@ -21,6 +21,7 @@ std::optional<AlignedTruth> align_truth(const io::Trajectory& gt, const io::Traj
   eval::Similarity inv;
   inv.R = S.R.transpose(), inv.t = -(S.R.transpose() * S.t);
   out.truth_to_estimate = SE3(SO3::from_matrix(inv.R), inv.t);
+  out.truth_to_estimate_at_start = a.est.front() * a.ref.front().inverse();
   out.truth.stamps = a.stamps;
   out.truth.poses = eval::apply_similarity(inv, a.ref);
   out.error_m = eval::ape_translation(a.ref, eval::apply_similarity(S, a.est));

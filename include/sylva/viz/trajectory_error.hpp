@@ -13,7 +13,8 @@ struct AlignedTruth {
   std::vector<double> distance_m;  // path length along the truth at each associated pose
   std::vector<double> error_m;     // ||p_est - p_truth|| after the alignment
   bool se3_aligned = false;        // false: anchored at the first pose (path too short to align)
-  SE3 truth_to_estimate;           // moves the truth's world frame onto the estimate's
+  SE3 truth_to_estimate;           // moves the truth's world frame onto the estimate's (the alignment)
+  SE3 truth_to_estimate_at_start;  // the same from the first associated pose alone (as `sylva run` anchors its grid)
 };
 
 // SE(3) Umeyama alignment (as report.json's ATE), or the first pose's transform where the path
