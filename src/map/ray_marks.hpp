@@ -66,6 +66,10 @@ class BlockMarks {
   std::uint32_t stride_y() const { return nz_; }
   std::vector<Block>& blocks() { return pool_; }
   const std::vector<std::uint32_t>& ids() const { return ids_; }
+  // Raw views for the SIMD walk: directory slots (0 = none, else pool index + 1) and the pool's
+  // 64-bit words (valid until the next allocation).
+  const std::uint32_t* directory() const { return dir_.data(); }
+  std::uint64_t* pool_words() { return pool_.data()->free; }
   // Relative key of the first voxel of block b.
   Eigen::Vector3i block_origin(std::uint32_t b) const {
     return {int(b / (ny_ * nz_)) * 8, int((b / nz_) % ny_) * 8, int(b % nz_) * 8};

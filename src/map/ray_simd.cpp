@@ -35,7 +35,8 @@ std::size_t walk_rays_avx512(BlockMarks& m, const RayBatch& b) {
   for (int a = 0; a < 3; ++a) t[a] = dt[a] = len, k[a] = e[a] = step[a] = _mm256_setzero_si256();
   const __m256i stride_x = _mm256_set1_epi32(int(m.stride_x())), stride_y = _mm256_set1_epi32(int(m.stride_y()));
   const __m256i seven = _mm256_set1_epi32(7);
-  alignas(32) std::uint32_t block[8], offset[8];
+  alignas(32) std::uint32_t block[8];
+  alignas(64) std::uint64_t bits[8];
   unsigned active = 0, first = 0;
   std::size_t next = 0, steps = 0;
   for (;;) {
@@ -74,11 +75,24 @@ std::size_t walk_rays_avx512(BlockMarks& m, const RayBatch& b) {
     const __m256i off = _mm256_or_si256(_mm256_or_si256(_mm256_slli_epi32(_mm256_and_si256(k[0], seven), 6),
                                                         _mm256_slli_epi32(_mm256_and_si256(k[1], seven), 3)),
                                         _mm256_and_si256(k[2], seven));
-    _mm256_store_si256(reinterpret_cast<__m256i*>(block), bi);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(offset), off);
+    // Pool slots of the lanes' blocks by one gather; blocks not yet allocated (rare) first.
+    const __m256i zero = _mm256_setzero_si256();
+    __m256i slot = _mm256_mmask_i32gather_epi32(zero, __mmask8(mark), bi, m.directory(), 4);
+    if (const unsigned missing = mark & unsigned(_mm256_cmpeq_epi32_mask(slot, zero))) {
+      _mm256_store_si256(reinterpret_cast<__m256i*>(block), bi);
+      for (unsigned mm = missing; mm; mm &= mm - 1) m.index(block[std::countr_zero(mm)]);
+      slot = _mm256_mmask_i32gather_epi32(zero, __mmask8(mark), bi, m.directory(), 4);
+    }
+    // Word (pool index * 8 + x & 7) and bit of each lane, then one OR per lane.
+    const __m256i word = _mm256_add_epi32(_mm256_slli_epi32(_mm256_sub_epi32(slot, _mm256_set1_epi32(1)), 3),
+                                          _mm256_srli_epi32(off, 6));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(block), word);
+    _mm512_store_si512(bits, _mm512_sllv_epi64(_mm512_set1_epi64(1),
+                                               _mm512_cvtepu32_epi64(_mm256_and_si256(off, _mm256_set1_epi32(63)))));
+    std::uint64_t* words = m.pool_words();
     for (unsigned mm = mark; mm; mm &= mm - 1) {
       const int i = std::countr_zero(mm);
-      m.block(block[i]).free[offset[i] >> 6] |= std::uint64_t(1) << (offset[i] & 63u);
+      words[block[i]] |= bits[i];
     }
     unsigned at_end = 0xFFu;
     for (int a = 0; a < 3; ++a) {
