@@ -11,6 +11,7 @@
 #include "sylva/io/image.hpp"
 #include "sylva/viz/annotate.hpp"
 #include "sylva/viz/colormap.hpp"
+#include "sylva/viz/decimate.hpp"
 #include "sylva/viz/draw.hpp"
 #include "sylva/viz/figures.hpp"
 #include "sylva/viz/raster.hpp"
@@ -244,4 +245,20 @@ TEST(Report, HtmlEmbedsTheImagesAndTheHeadline) {
   ASSERT_NE(p, std::string::npos);
   const std::string b64 = html.substr(p + tag.size(), html.find('"', p) - p - tag.size());
   EXPECT_EQ(b64, base64(sylva::testing::slurp(dir.file("figures/a.png"))));
+}
+
+TEST(Decimate, OnePointPerDoubledCellUnderTheCap) {
+  std::vector<Eigen::Vector3d> p;
+  for (int x = 0; x < 40; ++x)
+    for (int y = 0; y < 40; ++y) p.emplace_back(0.1 * x + 0.05, 0.1 * y + 0.05, 0.05);  // 1600 voxel centres, 0.1 m
+  const auto all = decimate(p, 0, 0.1);
+  EXPECT_EQ(all.kept.size(), 1600u);
+  const auto d = decimate(p, 500, 0.1);
+  // 0.2 m cells: 20 x 20 = 400 <= 500 (0.1 m would keep 1600).
+  EXPECT_DOUBLE_EQ(d.cell_m, 0.2);
+  EXPECT_EQ(d.kept.size(), 400u);
+  std::set<std::pair<int, int>> cells;
+  for (std::size_t i : d.kept) cells.insert({int(p[i].x() / 0.2), int(p[i].y() / 0.2)});
+  EXPECT_EQ(cells.size(), 400u);  // one per cell
+  EXPECT_LE(decimate(p, 50, 0.1).kept.size(), 50u);
 }
