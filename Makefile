@@ -22,13 +22,15 @@ test: build
 	@$(MAKE) --no-print-directory sanitize-test
 
 # Issue 12: one clang build (CMakePresets.json: fuzz) with ASan + UBSan builds the libFuzzer targets
-# and the unit tests that do not run the CLI (those would pull the libtorch-heavy binary into it);
-# ctest runs those tests and a FUZZ_SMOKE_SECONDS smoke run of every fuzzer from its seed corpus.
+# and SANITIZE_TESTS (tests that run the CLI would pull the libtorch-heavy binary into it); ctest runs
+# those tests and a FUZZ_SMOKE_SECONDS smoke run of every fuzzer from its seed corpus.
 FUZZ_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_SMOKE_SECONDS ?= 3
-SANITIZE_TESTS ?= test_lie test_point_cloud test_config test_file_util test_allocator test_kitti test_ply test_las \
-  test_pcd test_trajectory test_world test_imu test_lidar test_sequence test_trajectory_metrics test_odometry
+# Core and readers: what the fuzzers' libraries already build. The simulator, metrics and odometry
+# tests (`make asan`) would add ~20 min of sanitized compiling on 2 cores to every make test.
+SANITIZE_TESTS ?= test_lie test_point_cloud test_config test_file_util test_kitti test_ply test_las test_pcd \
+  test_trajectory
 empty :=
 space := $(empty) $(empty)
 fuzz-configure: deps
