@@ -16,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr Rgb kUnknown{40, 0, 40};  // dark purple, as the grid PNGs of docs/formats.md
+constexpr Rgb kUnknown{48, 48, 48};  // neutral dark grey: in none of the colour maps
 
 io::Image8 map_panel(const io::Image8& cells, const Raster& r, int scale) {
   io::Image8 im = upscale(cells, scale);
