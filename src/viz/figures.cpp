@@ -29,10 +29,10 @@ Eigen::Vector2d to_pixel(const Raster& r, int scale, const Eigen::Vector3d& p) {
   return {(p.x() - r.origin_x) / r.resolution * scale, (r.rows - (p.y() - r.origin_y) / r.resolution) * scale};
 }
 
-void draw_path(io::Image8& im, const Raster& r, int scale, const std::vector<Eigen::Vector3d>& path, Rgb c) {
+void draw_path(io::Image8& im, const Raster& r, int scale, const std::vector<Eigen::Vector3d>& path, Rgb c, int thickness) {
   for (std::size_t i = 1; i < path.size(); ++i) {
     const Eigen::Vector2d a = to_pixel(r, scale, path[i - 1]), b = to_pixel(r, scale, path[i]);
-    draw_line(im, a.x(), a.y(), b.x(), b.y(), c, 3);
+    draw_line(im, a.x(), a.y(), b.x(), b.y(), c, thickness);
   }
   if (!path.empty()) {  // the start
     const Eigen::Vector2d s = to_pixel(r, scale, path.front());
@@ -104,8 +104,8 @@ io::Image8 trajectory_figure(const Raster& traversability, const std::vector<Eig
   for (std::uint8_t& v : panel.data) v = std::uint8_t(v * 0.6);  // dimmed: the paths stand out
   draw_scale_bar(panel, traversability.resolution / s);
   const Rgb est_c{255, 255, 255}, truth_c{255, 60, 60};
-  draw_path(panel, traversability, s, truth, truth_c);
-  draw_path(panel, traversability, s, estimate, est_c);
+  draw_path(panel, traversability, s, truth, truth_c, 7);  // wider: it shows beside an estimate on top of it
+  draw_path(panel, traversability, s, estimate, est_c, 3);
   std::vector<std::pair<std::string, Rgb>> entries{{"estimate", est_c}};
   if (!truth.empty()) entries.emplace_back("ground truth", truth_c);
   return compose("trajectory over the traversability map", {panel, legend(entries)});
