@@ -180,15 +180,15 @@ PointCloud redeskew(const PointCloud& scan_B, const SE3& T_start, double t_start
   }
   PointCloud out = select(scan_B, keep);
   if (!out.has_time()) return out;
-  const SE3 T_end_inv = T_end.inverse();
   const double span = t_end - t_start;
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, out.size(), 1024), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) {
-      const double ti = out.stamp + double(out.time[i]);
-      const double alpha = span > 0.0 ? (ti - t_start) / span : 1.0;
-      // §3: pose at t_i by interpolation in se(3), then to the end pose (eq. 10).
-      out.xyz[i] = T_end_inv * (interpolate(T_start, T_end, alpha) * out.xyz[i]);
-    }
+  // §3: pose at t_i by interpolation in se(3) (interpolate() with its log taken once), then to the
+  // end pose (eq. 10).
+  const SE3 T_end_start = T_end.inverse() * T_start;
+  const Vector6d xi = (T_start.inverse() * T_end).log();
+  std::vector<double> times(out.size());
+  for (std::size_t i = 0; i < out.size(); ++i) times[i] = out.stamp + double(out.time[i]);
+  out.xyz = transform_each(out.xyz, times, [&](double t) {
+    return T_end_start * SE3::exp((span > 0.0 ? (t - t_start) / span : 1.0) * xi);
   });
   return out;
 }
