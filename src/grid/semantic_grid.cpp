@@ -216,7 +216,11 @@ void SemanticGrid::merge_cell(std::size_t s) {
   m = e;
   if (std::isnan(e) || std::isnan(g) || map_.data(obstacle_)[s] == 1.f) return;
   const float gc = map_.data(ground_class_)[s], oc = map_.data(obstacle_class_l_)[s];
-  const bool traversable = map_.data(sky_)[s] == 1.f || (!std::isnan(gc) && traversable_class_[std::size_t(gc)]) ||
+  // An elevation surface higher than the robot above the ground is an overhang (the sky rule with the
+  // elevation map as evidence): it covers branches seen while their ground was not (inside the
+  // LiDAR's blind ring at the start), which were then their cell's lowest return, so ground sector.
+  const bool overhang = e > g + float(robot_height_);
+  const bool traversable = overhang || map_.data(sky_)[s] == 1.f || (!std::isnan(gc) && traversable_class_[std::size_t(gc)]) ||
                            (!std::isnan(oc) && traversable_class_[std::size_t(oc)]);
   if (traversable && e > g + float(config_.merge_tolerance)) m = g;
 }

@@ -195,3 +195,35 @@ TEST(SemanticGrid, UnlabelledReturnsFollowTheClassLayer) {
   EXPECT_EQ(at(layer::kObstacle, 1.52, 0.52), 0.f);
   EXPECT_EQ(at(layer::kObstacleClass, 1.52, 0.52), float(id(SemanticClass::Grass)));
 }
+
+TEST(SemanticGrid, OverhangSeenBeforeItsGroundIsRemovedLowOneKept) {
+  // Start of a run: branches are seen while the ground below them is still inside the LiDAR's
+  // blind ring, so a branch is its cell's lowest return: it becomes the ground and falls in the
+  // ground sector, and the sky layer gets no hit. Later only the ground is seen. The elevation map keeps the branch tops; the merged map drops the one
+  // higher than the robot (1.1 m) and keeps the one below it (unlabelled, as outside the camera).
+  SemanticGrid grid(Scene::make_config(), 1.1);
+  const GridMap& m = grid.map();
+  auto at = [&](const char* l, double x, double y) { return m.data(m.layer(l))[m.slot(m.lattice({x, y}))]; };
+  PointCloud branches;
+  for (double x = 2.0; x < 3.0; x += 0.02) {
+    add(branches, x, 1.02, 1.5, SemanticClass::Unknown);
+    add(branches, x, -0.98, 0.9, SemanticClass::Unknown);
+  }
+  grid.integrate(branches, kSensor);
+  grid.update({0, 0, 0});
+  EXPECT_NEAR(at(layer::kGround, 2.5, 1.02), 1.5, 0.01);
+  PointCloud ground;
+  for (double x = 1.0; x < 4.0; x += 0.05)
+    for (double y = -2.0; y < 2.0; y += 0.05) add(ground, x, y, 0.0, SemanticClass::Unknown);
+  for (int k = 0; k < 5; ++k) {
+    grid.integrate(ground, kSensor);
+    grid.update({0, 0, 0});
+  }
+  for (double x = 2.05; x < 2.95; x += 0.1) {
+    EXPECT_EQ(at(layer::kSky, x, 1.02), 0.f) << x;  // the sky layer never saw it
+    EXPECT_GT(at(layer::kElevation, x, 1.02), 1.4f) << x;
+    EXPECT_NEAR(at(layer::kMerged, x, 1.02), 0.0, 0.03) << x;
+    EXPECT_GT(at(layer::kElevation, x, -0.98), 0.8f) << x;
+    EXPECT_GT(at(layer::kMerged, x, -0.98), 0.8f) << x;  // below robot height: no evidence to drop it
+  }
+}
