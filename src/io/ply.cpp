@@ -14,6 +14,9 @@
 namespace sylva::io {
 namespace {
 
+// A float ring / label property may hold NaN: casting it is undefined (fuzz_ply, UBSan); NaN -> 0.
+std::uint16_t to_u16(double v) { return std::isnan(v) ? 0 : static_cast<std::uint16_t>(std::clamp(v, 0.0, 65535.0)); }
+
 enum class Type { I8, U8, I16, U16, I32, U32, F32, F64 };
 
 struct Property {
@@ -305,8 +308,8 @@ CloudFile read_ply_memory(std::string_view data, const std::string& source) {
           case Target::TimeNs: c.time[i] = static_cast<float>(v * 1e-9); break;
           case Target::TimeRel: c.time[i] = static_cast<float>(v); break;
           case Target::TimeAbs: abs_time[i] = v; break;
-          case Target::Ring: c.ring[i] = static_cast<std::uint16_t>(std::clamp(v, 0.0, 65535.0)); break;
-          case Target::Label: c.label[i] = static_cast<std::uint16_t>(std::clamp(v, 0.0, 65535.0)); break;
+          case Target::Ring: c.ring[i] = to_u16(v); break;
+          case Target::Label: c.label[i] = to_u16(v); break;
           case Target::Extra: (*extra_columns[k])[i] = v; break;
           case Target::Skip: break;
         }

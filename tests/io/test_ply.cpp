@@ -166,3 +166,17 @@ TEST(Ply, BadAsciiBodies) {
   const PointCloud n = read_ply_memory(head + "nan 2 3\n4 5 6\n", "a.ply").cloud;
   EXPECT_TRUE(std::isnan(n.xyz[0].x()));
 }
+
+// Found by fuzz_ply under UBSan (issue 12): a float ring / label of NaN was cast to uint16
+// (undefined); it now reads as 0. Fails in the sanitized make test without the fix.
+TEST(Ply, NaNRingAndLabelReadAsZero) {
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float ring\nproperty float label\nend_header\n1 2 3 nan nan\n4 5 6 7 70000\n";
+  const PointCloud c = read_ply_memory(ply, "nan.ply").cloud;
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c.ring[0], 0);
+  EXPECT_EQ(c.label[0], 0);
+  EXPECT_EQ(c.ring[1], 7);
+  EXPECT_EQ(c.label[1], 65535);  // clamped
+}
