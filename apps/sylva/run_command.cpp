@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <future>
 #include <thread>
 #include <vector>
 
@@ -305,6 +306,7 @@ int run_run(const RunArgs& args) {
   });
 
   // Stage 3 (this thread): VDB occupancy + traversability map (§4), the grid (Overcoming Nature).
+  std::future<void> evaluation;  // the voxel-accuracy votes of the last labelled frame
   try {
     while (std::optional<Frame> f = to_map.pop()) {
       const auto t0 = clock_type::now();
@@ -315,9 +317,16 @@ int run_run(const RunArgs& args) {
       vdb.integrate(world, origin, f->logits);
       const auto t_votes = clock_type::now();
       if (f->cloud_L.has_label()) {  // ground truth of the voxel accuracy (not part of the system)
-        votes.add(vdb, world, f->cloud_L.label, origin, config.map.max_range);
+        // Off the map thread's path, beside the grid: the votes need only the voxel keys, not the
+        // map's state; one task at a time, so votes and t_evaluation see no concurrent writer.
+        if (evaluation.valid()) evaluation.get();
+        evaluation = std::async(std::launch::async, [&votes, &vdb, &t_evaluation, points = world,
+                                                     labels = f->cloud_L.label, origin, range = config.map.max_range] {
+          const auto t = clock_type::now();
+          votes.add(vdb, points, labels, origin, range);
+          t_evaluation.push_back(ms_between(t, clock_type::now()));
+        });
         ++labelled_scans;
-        t_evaluation.push_back(ms_between(t_votes, clock_type::now()));
       }
       const auto t1 = clock_type::now();
       if (processed == 0) t_first = f->t_start;
@@ -351,11 +360,13 @@ int run_run(const RunArgs& args) {
       }
       if (args.progress) std::fprintf(stderr, "\rrun: frame %zu/%zu", processed, in.frames);
     }
+    if (evaluation.valid()) evaluation.get();
   } catch (...) {
     to_map.close();
     to_classify.close();
     odometry_thread.join();
     classify_thread.join();
+    if (evaluation.valid()) evaluation.wait();
     throw;
   }
   odometry_thread.join();
