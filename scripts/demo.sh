@@ -14,7 +14,7 @@ echo "== 1. simulate a forest: backpack with a Hesai XT32, $FRAMES scans ($((FRA
 echo
 echo "== 2. the full system (D4.4 Fig. 2): sylva run with the shipped traversability network =="
 "$SYLVA" --quiet run "$OUT/backpack-forest" --out "$OUT/run"
-echo "   outputs: $OUT/run/trajectory.tum $OUT/run/map.vdb $OUT/run/map.ply $OUT/run/traversability.png $OUT/run/report.json"
+echo "   outputs: $OUT/run/trajectory.tum $OUT/run/map.vdb $OUT/run/map.ply $OUT/run/traversability.png $OUT/run/report.json $OUT/run/report.html $OUT/run/figures/"
 command -v python3 >/dev/null && python3 - "$OUT/run/report.json" <<'PY' || true
 import json, sys
 r = json.load(open(sys.argv[1]))
