@@ -81,8 +81,8 @@ foreach(t ${SYLVA_ROS_TESTS})
 endforeach()
 # The independent check's npm packages, installed once into the build tree (tests/ros/js).
 set(SYLVA_ROS_JS_DIR ${CMAKE_BINARY_DIR}/ros-js)
-add_test(NAME ros_js_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ros/js/setup.sh
-                                   ${CMAKE_CURRENT_SOURCE_DIR}/ros/js ${SYLVA_ROS_JS_DIR})
+add_test(NAME ros_js_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/testing/npm_fixture.sh ros_js_setup
+                                   ${CMAKE_CURRENT_SOURCE_DIR}/ros/js ${SYLVA_ROS_JS_DIR} check.mjs)
 set_tests_properties(ros_js_setup PROPERTIES FIXTURES_SETUP ros_js TIMEOUT 300)
 target_compile_definitions(test_js_interop PRIVATE SYLVA_ROS_JS_DIR="${SYLVA_ROS_JS_DIR}")
 set_tests_properties(test_js_interop PROPERTIES FIXTURES_REQUIRED ros_js)
@@ -102,7 +102,8 @@ foreach(t ${SYLVA_VIZ_TESTS})
   add_dependencies(${name} sylva sylva_web)  # the CLI and browser tests run the binary and its page
 endforeach()
 set(SYLVA_VIZ_JS_DIR ${CMAKE_BINARY_DIR}/viz-js)
-add_test(NAME viz_js_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viz/js/setup.sh ${CMAKE_CURRENT_SOURCE_DIR}/viz/js ${SYLVA_VIZ_JS_DIR})
+add_test(NAME viz_js_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/testing/npm_fixture.sh viz_js_setup
+                                   ${CMAKE_CURRENT_SOURCE_DIR}/viz/js ${SYLVA_VIZ_JS_DIR} browser.mjs)
 set_tests_properties(viz_js_setup PROPERTIES FIXTURES_SETUP viz_js TIMEOUT 300)
 target_compile_definitions(test_viz_browser PRIVATE SYLVA_VIZ_JS_DIR="${SYLVA_VIZ_JS_DIR}")
 set_tests_properties(test_viz_browser PROPERTIES FIXTURES_REQUIRED viz_js)
