@@ -28,6 +28,9 @@ void validate(const GridConfig& c) {
   if (!(c.p_hit > 0.5 && c.p_hit < 1)) bad("p_hit");
   if (!(c.p_miss > 0 && c.p_miss < 0.5)) bad("p_miss");
   if (!(c.log_odds_min < c.log_odds_max)) bad("log_odds_min");
+  if (!(c.p_free > 0 && c.p_free < 0.5)) bad("p_free");
+  if (!(c.free_beam_stride >= 1)) bad("free_beam_stride");
+  if (!(c.free_min_beams >= 1)) bad("free_min_beams");
   for (int k : c.obstacle_classes)
     if (k < 0 || k >= kNumClasses) bad("obstacle_classes");
   for (int k : c.traversable_classes)
@@ -52,6 +55,9 @@ SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
   sky_lo_ = map_.add_layer(layer::kSkyLogOdds, kNaN);
   obstacle_ = map_.add_layer(layer::kObstacle, kNaN);
   sky_ = map_.add_layer(layer::kSky, kNaN);
+  clearance_ = map_.add_layer(layer::kClearance, kNaN);
+  obstacle_bottom_ = map_.add_layer(layer::kObstacleBottom, kNaN);
+  obstacle_top_ = map_.add_layer(layer::kObstacleTop, kNaN);
   elevation_ = map_.add_layer(layer::kElevation, kNaN);
   elevation_var_ = map_.add_layer(layer::kElevationVariance, kNaN);
   elevation_scan_ = map_.add_layer("elevation_scan", kNaN);
@@ -65,6 +71,8 @@ SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
   obstacle_class_.assign(kNumClasses, false);
   traversable_class_.assign(kNumClasses, false);
   for (int k : config_.obstacle_classes) obstacle_class_[std::size_t(k)] = true;
+  protected_class_ = obstacle_class_;
+  protected_class_[id(SemanticClass::Dynamic)] = false;  // a walking person moves on: free space clears it
   for (int k : config_.traversable_classes) traversable_class_[std::size_t(k)] = true;
   const std::size_t cells = std::size_t(map_.size()) * std::size_t(map_.size());
   counts_ground_.assign(cells * kNumClasses, 0.f);
@@ -73,6 +81,10 @@ SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
   unknown_obstacle_.assign(cells, 0.f);
   unknown_high_.assign(cells, 0.f);
   sky_hits_.assign(cells, 0.f);
+  passes_.assign(cells, 0.f);
+  low_z_.assign(cells, kNaN);
+  high_z_.assign(cells, kNaN);
+  low_returns_.assign(cells, 0.f);
   touched_flag_.assign(cells, 0);
 }
 
@@ -82,6 +94,8 @@ void SemanticGrid::integrate(const PointCloud& cloud, const Eigen::Vector3d& ori
   const double min_r2 = config_.min_range * config_.min_range, max_r2 = config_.max_range * config_.max_range;
   const ElevationMapConfig& e = config_.elevation;
   hits_.reserve(hits_.size() + cloud.size());
+  const std::uint16_t origin_index = std::uint16_t(origins_.size());
+  origins_.push_back(origin);
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d& p = cloud.xyz[i];
     const double r2 = (p - origin).squaredNorm();
@@ -94,6 +108,7 @@ void SemanticGrid::integrate(const PointCloud& cloud, const Eigen::Vector3d& ori
     // camera) adds no class hit and no obstacle hit.
     h.label = !cloud.has_label() ? kNoSemantics : (cloud.label[i] < kNumClasses ? cloud.label[i] : std::uint16_t(0));
     h.weight = conf ? float(std::clamp(conf->values[i], 0.0, 1.0)) : 1.f;
+    h.origin = origin_index;
     hits_.push_back(h);
   }
 }
@@ -139,9 +154,12 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
     const std::size_t s = slots_[k];
     const Sector sec = sector_of(double(h.z) - ground[s], config_.obstacle_threshold, robot_height_, config_.max_height);
     const bool labelled = h.label != kNoSemantics && h.label != 0;
+    if (sec == Sector::Ground || sec == Sector::Obstacle) low_returns_[s] += 1.f;
     if (sec == Sector::Ground) {
       if (labelled) counts_ground_[s * kNumClasses + h.label] += h.weight;
     } else if (sec == Sector::Obstacle) {
+      if (!(low_z_[s] <= h.z)) low_z_[s] = h.z;
+      if (!(high_z_[s] >= h.z)) high_z_[s] = h.z;
       if (labelled) counts_obstacle_[s * kNumClasses + h.label] += h.weight;
       if (h.label == kNoSemantics) obstacle_weight_[s] += 1.f;
       else if (labelled && obstacle_class_[h.label]) obstacle_weight_[s] += h.weight;
@@ -153,9 +171,11 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
       sky_hits_[s] += 1.f;  // geometry only
     }
   }
+  if (config_.free_space) carve(ground);
   hits_.clear();
+  origins_.clear();
 
-  // ON §IV-D log-odds class layers; ON §IV-E obstacle and sky layers (every observed cell gets p_miss).
+  // ON §IV-D log-odds class layers; ON §IV-E obstacle and sky layers.
   float* Lg[kNumClasses];
   float* Lo[kNumClasses];
   for (int c = 0; c < kNumClasses; ++c) Lg[c] = map_.data(ground_class_layers_[std::size_t(c)]).data();
@@ -166,7 +186,10 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
   std::vector<float>& slo = map_.data(sky_lo_);
   std::vector<float>& obst = map_.data(obstacle_);
   std::vector<float>& sky = map_.data(sky_);
-  const float l_hit = logit(config_.p_hit), l_miss = logit(config_.p_miss);
+  std::vector<float>& clear = map_.data(clearance_);
+  std::vector<float>& bottom = map_.data(obstacle_bottom_);
+  std::vector<float>& top = map_.data(obstacle_top_);
+  const float l_hit = logit(config_.p_hit), l_miss = logit(config_.p_miss), l_free = logit(config_.p_free);
   const float lo = float(config_.log_odds_min), hi = float(config_.log_odds_max), occ = float(config_.occupied_log_odds);
   for (const std::uint32_t s : touched_) {
     float* ng = &counts_ground_[std::size_t(s) * kNumClasses];
@@ -190,13 +213,25 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
       obstacle_weight_[s] += unknown_obstacle_[s];
     const bool obstacle_hit = obstacle_weight_[s] >= float(config_.min_obstacle_weight);
     const bool sky_hit = sky_hits_[s] >= float(config_.min_sky_hits);
-    olo[s] = occupancy_update(std::isnan(olo[s]) ? 0.f : olo[s], obstacle_hit, l_hit, l_miss, lo, hi);
-    slo[s] = occupancy_update(std::isnan(slo[s]) ? 0.f : slo[s], sky_hit, l_hit, l_miss, lo, hi);
+    // "p_miss for every cell" (ON §IV-E): every cell with a return below robot height this step; a
+    // cell seen only above (a trunk's crown part at range) says nothing about its obstacle sector.
+    if (low_returns_[s] > 0 || obstacle_hit)
+      olo[s] = occupancy_update(std::isnan(olo[s]) ? 0.f : olo[s], obstacle_hit, l_hit, l_miss, lo, hi);
+    // Free space from the beams (carve()): clears placeholders of class-less returns and things that
+    // moved away; cells whose class is a static obstacle class keep their evidence.
+    const bool static_obstacle = !std::isnan(oclass[s]) && protected_class_[std::size_t(oclass[s])];
+    const bool free = passes_[s] >= float(config_.free_min_beams) && !obstacle_hit;
+    if (free && !static_obstacle && !std::isnan(olo[s])) olo[s] = std::max(lo, olo[s] + l_free);
+    if (free) clear[s] = 1.f;
+    else if (obstacle_hit) clear[s] = 0.f, bottom[s] = low_z_[s], top[s] = high_z_[s];
+    if (low_returns_[s] + sky_hits_[s] > 0)
+      slo[s] = occupancy_update(std::isnan(slo[s]) ? 0.f : slo[s], sky_hit, l_hit, l_miss, lo, hi);
     obst[s] = olo[s] > occ ? 1.f : 0.f;
     sky[s] = slo[s] > occ ? 1.f : 0.f;
     std::fill_n(ng, kNumClasses, 0.f);
     std::fill_n(no, kNumClasses, 0.f);
-    obstacle_weight_[s] = sky_hits_[s] = unknown_obstacle_[s] = unknown_high_[s] = 0.f;
+    passes_[s] = 0.f, low_z_[s] = high_z_[s] = kNaN;
+    obstacle_weight_[s] = sky_hits_[s] = low_returns_[s] = unknown_obstacle_[s] = unknown_high_[s] = 0.f;
     touched_flag_[s] = 0;
   }
 
@@ -206,6 +241,49 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
   slope_filter(map_, elevation_, slope_elevation_);
   slope_filter(map_, merged_, slope_merged_);
   ++steps_;
+}
+
+// Free space from the beams (2.5-D, no voxels): a beam that crossed a cell within the height band
+// its last obstacle returns spanned, without returning there, says that object has gone (a person
+// walked on). Every free_beam_stride-th return is walked, 2-D DDA from its sensor origin.
+void SemanticGrid::carve(const std::vector<float>& ground) {
+  const double res = map_.resolution();
+  const std::vector<float>& bottom = map_.data(obstacle_bottom_);
+  const std::vector<float>& top = map_.data(obstacle_top_);
+  const int stride = std::max(1, config_.free_beam_stride);
+  for (std::size_t k = 0; k < hits_.size(); k += std::size_t(stride)) {
+    if (slots_[k] == kOutside) continue;
+    const Hit& h = hits_[k];
+    const Eigen::Vector3d& o = origins_[h.origin];
+    const double x0 = o.x() / res, y0 = o.y() / res, x1 = h.x / res, y1 = h.y / res;
+    int gx = int(std::floor(x0)), gy = int(std::floor(y0));
+    const int ex = int(std::floor(x1)), ey = int(std::floor(y1));
+    const double dx = x1 - x0, dy = y1 - y0;
+    const int sx = dx > 0 ? 1 : -1, sy = dy > 0 ? 1 : -1;
+    const double tdx = dx != 0 ? std::abs(1.0 / dx) : 1e30, tdy = dy != 0 ? std::abs(1.0 / dy) : 1e30;
+    double tx = dx != 0 ? (dx > 0 ? (gx + 1 - x0) : (x0 - gx)) * tdx : 1e30;
+    double ty = dy != 0 ? (dy > 0 ? (gy + 1 - y0) : (y0 - gy)) * tdy : 1e30;
+    double t_in = 0.0;
+    for (int step = 0; step < 4096 && !(gx == ex && gy == ey); ++step) {
+      const double t_out = std::min(std::min(tx, ty), 1.0);
+      const Eigen::Vector2i g(gx, gy);
+      if (map_.contains(g)) {
+        const std::size_t s = map_.slot(g);
+        const float gr = ground[s], low = bottom[s], high = top[s];
+        const double z = o.z() + 0.5 * (t_in + t_out) * (double(h.z) - o.z());
+        // Within the band the cell's last obstacle returns spanned (a beam below a hanging branch
+        // does not clear it), above the ground sector.
+        if (!std::isnan(gr) && !std::isnan(low) && z > gr + config_.obstacle_threshold && z >= double(low) &&
+            z < double(high) - config_.free_margin) {
+          if (passes_[s] == 0.f && !touched_flag_[s]) touched_flag_[s] = 1, touched_.push_back(std::uint32_t(s));
+          passes_[s] += 1.f;
+        }
+      }
+      t_in = t_out;
+      if (tx < ty) tx += tdx, gx += sx;
+      else ty += tdy, gy += sy;
+    }
+  }
 }
 
 // ON §IV-F, Fig. 3: rigid obstacles keep the elevation map; overhangs above the robot (sky) and
@@ -220,7 +298,9 @@ void SemanticGrid::merge_cell(std::size_t s) {
   // elevation map as evidence): it covers branches seen while their ground was not (inside the
   // LiDAR's blind ring at the start), which were then their cell's lowest return, so ground sector.
   const bool overhang = e > g + float(robot_height_);
-  const bool traversable = overhang || map_.data(sky_)[s] == 1.f || (!std::isnan(gc) && traversable_class_[std::size_t(gc)]) ||
+  // Beams crossed below the surface with no obstacle return (carve()): it hangs with free space under it.
+  const bool hanging = map_.data(clearance_)[s] == 1.f;
+  const bool traversable = overhang || hanging || map_.data(sky_)[s] == 1.f || (!std::isnan(gc) && traversable_class_[std::size_t(gc)]) ||
                            (!std::isnan(oc) && traversable_class_[std::size_t(oc)]);
   if (traversable && e > g + float(config_.merge_tolerance)) m = g;
 }

@@ -1,6 +1,7 @@
 // Hand-made scenes for the semantic grid (issue 9 acceptance): grass over flat ground is
 // flattened in the merged map, a trunk stays an obstacle, a branch above robot height is removed
 // and one below is kept; plus the min-height / mean-filter ground and log-odds rules.
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -226,4 +227,65 @@ TEST(SemanticGrid, OverhangSeenBeforeItsGroundIsRemovedLowOneKept) {
     EXPECT_GT(at(layer::kElevation, x, -0.98), 0.8f) << x;
     EXPECT_GT(at(layer::kMerged, x, -0.98), 0.8f) << x;  // below robot height: no evidence to drop it
   }
+}
+
+TEST(SemanticGrid, FreeSpaceClearsAPersonWhoLeftNotAHangingBranch) {
+  // Camera semantics, both outside the image (class 0): a person standing at (2.05, 0.05) and a
+  // branch hanging at 0.9-1.0 m over (1.55, 0.35), three scans. Then neither returns (the person
+  // walked on, the branch is occluded) while beams from the sensor to the ground beyond cross both
+  // cells: through the person's height band, but below the branch.
+  auto run = [](bool free_space) {
+    GridConfig config = Scene::make_config();
+    config.free_space = free_space;
+    SemanticGrid grid(config, 1.1);
+    PointCloud ground;
+    for (double x = 0.5; x < 4.0; x += 0.02)
+      for (double y = -0.5; y < 1.0; y += 0.02) add(ground, x, y, 0.0, SemanticClass::Unknown);
+    PointCloud first = ground;
+    for (double z = 0.1; z < 1.0; z += 0.03) add(first, 2.05, 0.05, z, SemanticClass::Unknown);
+    for (double z = 0.9; z < 1.0; z += 0.02) add(first, 1.55, 0.35, z, SemanticClass::Unknown);
+    for (int k = 0; k < 3; ++k) {
+      grid.integrate(first, kSensor);
+      grid.update({0, 0, 0});
+    }
+    const GridMap& m = grid.map();
+    auto at = [&](const char* l, double x, double y) { return m.data(m.layer(l))[m.slot(m.lattice({x, y}))]; };
+    EXPECT_EQ(at(layer::kObstacle, 2.05, 0.05), 1.f);
+    EXPECT_EQ(at(layer::kObstacle, 1.55, 0.35), 1.f);
+    for (int k = 0; k < 10; ++k) {
+      grid.integrate(ground, kSensor);
+      grid.update({0, 0, 0});
+    }
+    return std::array<float, 3>{at(layer::kObstacle, 2.05, 0.05), at(layer::kObstacle, 1.55, 0.35),
+                                at(layer::kClearance, 2.05, 0.05)};
+  };
+  const auto with = run(true), without = run(false);
+  EXPECT_EQ(with[0], 0.f);     // cleared within 1 s
+  EXPECT_EQ(with[2], 1.f);     // and marked clear for the merge
+  EXPECT_EQ(with[1], 1.f);     // the branch stays: nothing passed through it
+  EXPECT_EQ(without[0], 1.f);  // p_miss alone takes longer
+}
+
+TEST(SemanticGrid, ReturnsAboveRobotHeightDoNotClearTheObstacleSector) {
+  // A trunk seen once low, then only above robot height (its lower part hidden, as at range):
+  // returns in the sky sector say nothing about the obstacle sector, so the cell stays an obstacle.
+  SemanticGrid grid(Scene::make_config(), 1.1);
+  const GridMap& m = grid.map();
+  auto at = [&](const char* l, double x, double y) { return m.data(m.layer(l))[m.slot(m.lattice({x, y}))]; };
+  auto scan = [](double z0, double z1) {
+    PointCloud c;
+    for (int i = 0; i < 24; ++i)  // 5 cm spacing, off the cell borders; none in the trunk's cell
+      for (int j = 0; j < 24; ++j)
+        if (!(i / 2 == 5 && j / 2 == 5)) add(c, 0.025 + 0.05 * i, 0.025 + 0.05 * j, 0.0, SemanticClass::Ground);
+    for (double z = z0; z < z1; z += 0.05) add(c, 0.55, 0.55, z, SemanticClass::Stem);
+    return c;
+  };
+  grid.integrate(scan(0.2, 1.0), kSensor);
+  grid.update({0, 0, 0});
+  EXPECT_EQ(at(layer::kObstacle, 0.55, 0.55), 1.f);
+  for (int k = 0; k < 30; ++k) {
+    grid.integrate(scan(1.5, 2.0), kSensor);
+    grid.update({0, 0, 0});
+  }
+  EXPECT_EQ(at(layer::kObstacle, 0.55, 0.55), 1.f);
 }

@@ -50,6 +50,16 @@ struct GridConfig {
   // reached yet count as obstacle hits until the camera sees the cell.
   bool unknown_is_obstacle = true;
   double unknown_min_height = 0.08;  // m; in such cells only returns this high above the ground count
+  // Free space (2.5-D, no voxel ray casting): a beam crossing a cell within the height band of its
+  // last obstacle returns (above the ground sector), with no obstacle return in the cell this step,
+  // is evidence p_free that the object has gone; a cell needs free_min_beams such beams (every
+  // free_beam_stride-th return is walked) in one step. Static obstacle classes (not dynamic) keep
+  // their evidence; a beam below a hanging branch clears nothing.
+  bool free_space = true;
+  double p_free = 0.4;
+  int free_beam_stride = 12;
+  double free_min_beams = 2;
+  double free_margin = 0.05;  // m below the band's top
   // Shrubs count: the simulator's traversability truth has them as obstacles within robot height.
   std::vector<int> obstacle_classes = {id(SemanticClass::Shrub), id(SemanticClass::Stem), id(SemanticClass::Rock),
                                        id(SemanticClass::Deadwood), id(SemanticClass::Dynamic)};
@@ -69,6 +79,8 @@ struct GridConfig {
     v("log_odds_min", log_odds_min); v("log_odds_max", log_odds_max); v("occupied_log_odds", occupied_log_odds);
     v("min_obstacle_weight", min_obstacle_weight); v("min_sky_hits", min_sky_hits);
     v("unknown_is_obstacle", unknown_is_obstacle); v("unknown_min_height", unknown_min_height);
+    v("free_space", free_space); v("p_free", p_free); v("free_beam_stride", free_beam_stride);
+    v("free_min_beams", free_min_beams); v("free_margin", free_margin);
     v("obstacle_classes", obstacle_classes); v("traversable_classes", traversable_classes);
     v("merge_tolerance", merge_tolerance); v("slope_threshold_deg", slope_threshold_deg); v("elevation", elevation);
   }

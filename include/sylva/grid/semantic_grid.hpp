@@ -33,6 +33,9 @@ inline constexpr const char* kObstacleLogOdds = "obstacle_log_odds";  // §IV-E
 inline constexpr const char* kSkyLogOdds = "sky_log_odds";
 inline constexpr const char* kObstacle = "obstacle";  // binary 0/1
 inline constexpr const char* kSky = "sky";            // binary 0/1
+inline constexpr const char* kObstacleBottom = "obstacle_bottom";  // lowest obstacle-sector return of the last hit (world z)
+inline constexpr const char* kObstacleTop = "obstacle_top";        // highest one
+inline constexpr const char* kClearance = "clearance";  // 1: beams crossed below the cell's top with no obstacle return
 inline constexpr const char* kElevation = "elevation";  // baseline elevation map
 inline constexpr const char* kElevationVariance = "elevation_variance";
 inline constexpr const char* kMerged = "merged";  // §IV-F
@@ -67,7 +70,9 @@ class SemanticGrid {
     double x, y;
     float z, weight, variance;
     std::uint16_t label;  // kNumClasses: none
+    std::uint16_t origin;  // index into origins_
   };
+  void carve(const std::vector<float>& ground);
   void merge_cell(std::size_t s);
   bool excluded_from_ground(std::uint16_t label) const {
     return label < kNumClasses && (obstacle_class_[label] || label == id(SemanticClass::Canopy));
@@ -76,15 +81,17 @@ class SemanticGrid {
   GridConfig config_;
   double robot_height_;
   GridMap map_;
-  int ground_min_, ground_min_all_, ground_floor_, ground_, ground_class_, obstacle_class_l_, obstacle_lo_, sky_lo_, obstacle_, sky_, elevation_,
+  int ground_min_, ground_min_all_, ground_floor_, ground_, ground_class_, obstacle_class_l_, obstacle_lo_, sky_lo_, obstacle_, sky_, clearance_, obstacle_bottom_, obstacle_top_, elevation_,
       elevation_var_, elevation_scan_, merged_, slope_elevation_, slope_merged_;
   std::vector<int> ground_class_layers_, obstacle_class_layers_;
-  std::vector<bool> obstacle_class_, traversable_class_;
+  std::vector<bool> obstacle_class_, traversable_class_, protected_class_;
   // This step: points, and per-touched-cell accumulators (reset after each update).
   std::vector<Hit> hits_;
+  std::vector<Eigen::Vector3d> origins_;  // sensor origin per integrate() call of this step
+  std::vector<float> passes_;             // beams that crossed a cell's obstacle sector below its top, this step
   std::vector<std::uint32_t> slots_;  // per hit; kOutside if outside the window
   double base_z_ = 0.0;
-  std::vector<float> counts_ground_, counts_obstacle_, obstacle_weight_, unknown_obstacle_, unknown_high_, sky_hits_;
+  std::vector<float> counts_ground_, counts_obstacle_, obstacle_weight_, unknown_obstacle_, unknown_high_, sky_hits_, low_returns_, low_z_, high_z_;
   std::vector<std::uint8_t> touched_flag_;
   std::vector<std::uint32_t> touched_;
   std::uint64_t steps_ = 0;
