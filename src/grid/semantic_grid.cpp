@@ -250,7 +250,7 @@ void SemanticGrid::carve(const std::vector<float>& ground) {
   const double res = map_.resolution();
   const std::vector<float>& bottom = map_.data(obstacle_bottom_);
   const std::vector<float>& top = map_.data(obstacle_top_);
-  const int stride = std::max(1, config_.free_beam_stride);
+  const int stride = config_.free_beam_stride;  // >= 1 (validate)
   for (std::size_t k = 0; k < hits_.size(); k += std::size_t(stride)) {
     if (slots_[k] == kOutside) continue;
     const Hit& h = hits_[k];
@@ -298,9 +298,10 @@ void SemanticGrid::merge_cell(std::size_t s) {
   // elevation map as evidence): it covers branches seen while their ground was not (inside the
   // LiDAR's blind ring at the start), which were then their cell's lowest return, so ground sector.
   const bool overhang = e > g + float(robot_height_);
-  // Beams crossed below the surface with no obstacle return (carve()): it hangs with free space under it.
-  const bool hanging = map_.data(clearance_)[s] == 1.f;
-  const bool traversable = overhang || hanging || map_.data(sky_)[s] == 1.f || (!std::isnan(gc) && traversable_class_[std::size_t(gc)]) ||
+  // Beams crossed the band of the cell's last obstacle returns and found nothing (carve()): what
+  // raised the elevation map there has gone.
+  const bool gone = map_.data(clearance_)[s] == 1.f;
+  const bool traversable = overhang || gone || map_.data(sky_)[s] == 1.f || (!std::isnan(gc) && traversable_class_[std::size_t(gc)]) ||
                            (!std::isnan(oc) && traversable_class_[std::size_t(oc)]);
   if (traversable && e > g + float(config_.merge_tolerance)) m = g;
 }

@@ -35,7 +35,7 @@ inline constexpr const char* kObstacle = "obstacle";  // binary 0/1
 inline constexpr const char* kSky = "sky";            // binary 0/1
 inline constexpr const char* kObstacleBottom = "obstacle_bottom";  // lowest obstacle-sector return of the last hit (world z)
 inline constexpr const char* kObstacleTop = "obstacle_top";        // highest one
-inline constexpr const char* kClearance = "clearance";  // 1: beams crossed below the cell's top with no obstacle return
+inline constexpr const char* kClearance = "clearance";  // 1: beams crossed that band with no obstacle return (gone); 0: hit since
 inline constexpr const char* kElevation = "elevation";  // baseline elevation map
 inline constexpr const char* kElevationVariance = "elevation_variance";
 inline constexpr const char* kMerged = "merged";  // §IV-F
@@ -88,7 +88,7 @@ class SemanticGrid {
   // This step: points, and per-touched-cell accumulators (reset after each update).
   std::vector<Hit> hits_;
   std::vector<Eigen::Vector3d> origins_;  // sensor origin per integrate() call of this step
-  std::vector<float> passes_;             // beams that crossed a cell's obstacle sector below its top, this step
+  std::vector<float> passes_;             // beams that crossed a cell within its obstacle band, this step
   std::vector<std::uint32_t> slots_;  // per hit; kOutside if outside the window
   double base_z_ = 0.0;
   std::vector<float> counts_ground_, counts_obstacle_, obstacle_weight_, unknown_obstacle_, unknown_high_, sky_hits_, low_returns_, low_z_, high_z_;
