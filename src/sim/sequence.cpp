@@ -131,6 +131,7 @@ Preset preset(const std::string& name) {
     p.T_base_imu = pose(0.05, -0.03, 0.15, 0.0, 0.0, 0.0);
     p.T_base_camera = forward_camera(0.55, 0.0, 0.55, 0.15);
     p.robot_height_m = 1.1;
+    p.world.trail_clearance_m = p.robot_height_m + 0.1;  // the trail is cut for this robot
     p.footprint_length_m = 1.5;
     p.footprint_width_m = 1.2;
   } else if (name == "harvester") {

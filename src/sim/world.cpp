@@ -761,15 +761,17 @@ World generate_world(const WorldConfig& cfg) {
   }
 
   // --- Overhanging branches: from trees at the trail edge, reaching over the trail
-  // 1-2.5 m above its surface. Class rule for these: below 1.0 m above the terrain
-  // they are `stem`, otherwise `canopy` (robot heights vary, 1.1-3.5 m in the presets,
-  // so these stay in the robot's way whatever they are called). A missing edge tree is added.
+  // c .. c + 1.5 m above its surface, c = trail_clearance_m (the robot's height plus a margin
+  // in the presets: the trail is cut for it, so the robot's path is free and "traversed =
+  // traversable" holds). Class rule: below 1.0 m above the terrain `stem`, otherwise `canopy`.
+  // A missing edge tree is added.
   struct Overhang {
     int tree;
     Eigen::Vector2d over;  // point over the trail the branch reaches
     double z_over;         // world height of the branch there
   };
   std::vector<Overhang> overhangs;
+  const double clearance = std::max(cfg.trail_clearance_m, 0.0);
   {
     Rng rng(cfg.seed, kOverhang);
     for (const Polyline& l : lines) {
@@ -795,7 +797,7 @@ World generate_world(const WorldConfig& cfg) {
           plan_tree(q, d);
         }
         const Eigen::Vector2d over = c - nrm * rng.uniform(-0.2, 0.45) * tw;
-        overhangs.push_back({best, over, ground(c.x(), c.y()) + rng.uniform(1.0, 2.5)});
+        overhangs.push_back({best, over, ground(c.x(), c.y()) + rng.uniform(clearance, clearance + 1.5)});
       }
     }
   }
@@ -829,8 +831,8 @@ World generate_world(const WorldConfig& cfg) {
       Eigen::Vector3d out = p2 - p1;
       out.z() = 0;
       Eigen::Vector3d tip = p2 + out.normalized() * rng.uniform(0.2, 0.8);  // level: stays 1-2.5 m up
-      // Over the trail the branch keeps >= 1 m clearance (the terrain beside a cut trail
-      // can be higher than its surface): lift the free end until it does.
+      // Over the trail the branch keeps the clearance (the terrain beside a cut trail can be
+      // higher than its surface): lift the free end until it does.
       for (int it = 0; it < 6; ++it) {
         double clear = 1e9;
         const std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 3> segs{{{p0, p1}, {p1, p2}, {p2, tip}}};
@@ -839,8 +841,8 @@ World generate_world(const WorldConfig& cfg) {
             const Eigen::Vector3d q = a + f * (b - a);
             if (near_trail.distance(q.head<2>()) < tw / 2) clear = std::min(clear, q.z() - ground(q.x(), q.y()));
           }
-        if (clear >= 1.0) break;
-        const Eigen::Vector3d up(0, 0, 1.0 - clear + 0.02);
+        if (clear >= clearance) break;
+        const Eigen::Vector3d up(0, 0, clearance - clear + 0.02);
         p1 += up, p2 += up, tip += up;
       }
       add_cone(w.cones, p0, p1, r0, 0.6 * r0, cls(p0, p1));
@@ -850,7 +852,7 @@ World generate_world(const WorldConfig& cfg) {
       for (int k = 0; k < 18; ++k) {
         Eigen::Vector3d c =
             p1 + rng.uniform(0.3, 1.0) * (tip - p1) + Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()) * 0.12;
-        c.z() = std::max(c.z(), ground(c.x(), c.y()) + 0.95);  // keep the 1 m clearance
+        c.z() = std::max(c.z(), ground(c.x(), c.y()) + clearance - 0.05);  // keep the clearance
         add_disc(w.discs, c, rng.unit_vector(), rng.uniform(0.04, 0.1), SemanticClass::Canopy);
       }
     }

@@ -322,6 +322,34 @@ TEST(GenerateWorld, EveryClassPresentAndOverhangsExist) {
   EXPECT_LT(w.trail_distance(0.5 * (p.a.x() + p.b.x()), 0.5 * (p.a.y() + p.b.y())), 0.5);
 }
 
+TEST(GenerateWorld, TrailClearanceIsKeptForTheRobot) {
+  // The ugv-trail preset cuts its trail for a 1.1 m robot (clearance 1.2 m): nothing but grass
+  // within the driving corridor below the clearance (leaves 5 cm below it), while branches still
+  // reach over the trail above it, for the sky layer to remove.
+  WorldConfig c = small_config(9);
+  c.trail_clearance_m = 1.2;
+  c.overhanging_branches_per_100m = 12;
+  const World w = generate_world(c);
+  auto corridor = [&](const Eigen::Vector3f& p) {
+    return w.trail_distance(p.x(), p.y()) < c.trail_width_m / 2 - 0.3 &&
+           p.z() - w.terrain.height(p.x(), p.y()) < c.trail_clearance_m - 0.06;
+  };
+  int blocked = 0, over = 0;
+  for (const auto& k : w.cones) {
+    if (k.label == id(SemanticClass::Grass)) continue;
+    for (float f = 0; f <= 1.0f; f += 0.125f) blocked += corridor(k.p0 + f * (k.p1 - k.p0));
+    const Eigen::Vector3f m = 0.5f * (k.p0 + k.p1);
+    const double z = m.z() - w.terrain.height(m.x(), m.y());
+    over += w.trail_distance(m.x(), m.y()) < c.trail_width_m / 4 && z > 1.2 && z < 3.0;
+  }
+  for (const auto& d : w.discs) blocked += d.label != id(SemanticClass::Grass) && corridor(d.center);
+  for (const auto& s : w.spheres) blocked += corridor(s.center);
+  for (const auto& m : w.meshes)
+    for (const auto& v : m.vertices) blocked += corridor(v);
+  EXPECT_EQ(blocked, 0);
+  EXPECT_GT(over, 10);
+}
+
 TEST(GenerateWorld, GrassPatchesAndPrimitivesOnTheGround) {
   for (double cover : {0.2, 0.6}) {
     WorldConfig c = small_config(13);

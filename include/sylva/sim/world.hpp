@@ -28,6 +28,9 @@ struct WorldConfig {
   double deadwood_per_ha = 30.0;
   double trail_width_m = 3.0;      // the trail the platforms follow; kept free of stems
   double overhanging_branches_per_100m = 8.0;
+  // Height over the trail that overhanging branches and their leaves keep free: the trail is cut
+  // for the machine that drives it (presets: robot height + 0.1 m), so its path is traversable.
+  double trail_clearance_m = 1.0;
   bool walking_person = false;
 
   template <class V>
@@ -38,6 +41,7 @@ struct WorldConfig {
     v("dbh_min_m", dbh_min_m); v("dbh_max_m", dbh_max_m); v("shrubs_per_ha", shrubs_per_ha);
     v("grass_cover", grass_cover); v("rocks_per_ha", rocks_per_ha); v("deadwood_per_ha", deadwood_per_ha);
     v("trail_width_m", trail_width_m); v("overhanging_branches_per_100m", overhanging_branches_per_100m);
+    v("trail_clearance_m", trail_clearance_m);
     v("walking_person", walking_person);
   }
 };
