@@ -27,6 +27,7 @@ void validate(const GridConfig& c) {
   if (!(c.probability_clamp > 0 && c.probability_clamp < 0.5)) bad("probability_clamp");
   if (!(c.p_hit > 0.5 && c.p_hit < 1)) bad("p_hit");
   if (!(c.p_miss > 0 && c.p_miss < 0.5)) bad("p_miss");
+  if (!(c.p_soft > 0 && c.p_soft <= 0.5)) bad("p_soft");
   if (!(c.log_odds_min < c.log_odds_max)) bad("log_odds_min");
   if (!(c.p_free > 0 && c.p_free < 0.5)) bad("p_free");
   if (!(c.free_beam_stride >= 1)) bad("free_beam_stride");
@@ -78,6 +79,7 @@ SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
   counts_ground_.assign(cells * kNumClasses, 0.f);
   counts_obstacle_.assign(cells * kNumClasses, 0.f);
   obstacle_weight_.assign(cells, 0.f);
+  soft_weight_.assign(cells, 0.f);
   unknown_obstacle_.assign(cells, 0.f);
   unknown_high_.assign(cells, 0.f);
   sky_hits_.assign(cells, 0.f);
@@ -163,7 +165,8 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
       if (labelled) counts_obstacle_[s * kNumClasses + h.label] += h.weight;
       if (h.label == kNoSemantics) obstacle_weight_[s] += 1.f;
       else if (labelled && obstacle_class_[h.label]) obstacle_weight_[s] += h.weight;
-      else if (!labelled) {  // outside the camera: the class layer decides
+      else if (labelled) soft_weight_[s] += h.weight;  // the camera says: not rigid
+      else {  // outside the camera: the class layer decides
         unknown_obstacle_[s] += 1.f;
         if (h.z - ground[s] >= config_.unknown_min_height) unknown_high_[s] += 1.f;
       }
@@ -189,7 +192,8 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
   std::vector<float>& clear = map_.data(clearance_);
   std::vector<float>& bottom = map_.data(obstacle_bottom_);
   std::vector<float>& top = map_.data(obstacle_top_);
-  const float l_hit = logit(config_.p_hit), l_miss = logit(config_.p_miss), l_free = logit(config_.p_free);
+  const float l_hit = logit(config_.p_hit), l_miss = logit(config_.p_miss), l_free = logit(config_.p_free),
+              l_soft = logit(config_.p_soft);
   const float lo = float(config_.log_odds_min), hi = float(config_.log_odds_max), occ = float(config_.occupied_log_odds);
   for (const std::uint32_t s : touched_) {
     float* ng = &counts_ground_[std::size_t(s) * kNumClasses];
@@ -215,15 +219,34 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
     const bool sky_hit = sky_hits_[s] >= float(config_.min_sky_hits);
     // "p_miss for every cell" (ON §IV-E): every cell with a return below robot height this step; a
     // cell seen only above (a trunk's crown part at range) says nothing about its obstacle sector.
+    // A step whose obstacle-sector returns the camera classed only as non-obstacle classes (leaves,
+    // tall grass) is evidence against a rigid obstacle, stronger than p_miss: it clears what
+    // class-less returns from before the camera saw the cell had raised (p_hit(i, j) per cell).
+    const bool soft = !obstacle_hit && soft_weight_[s] >= float(config_.min_obstacle_weight);
     if (low_returns_[s] > 0 || obstacle_hit)
-      olo[s] = occupancy_update(std::isnan(olo[s]) ? 0.f : olo[s], obstacle_hit, l_hit, l_miss, lo, hi);
+      olo[s] = occupancy_update(std::isnan(olo[s]) ? 0.f : olo[s], obstacle_hit, l_hit, l_miss, lo, hi) + (soft ? l_soft : 0.f);
+    if (soft) olo[s] = std::max(lo, olo[s]);
     // Free space from the beams (carve()): clears placeholders of class-less returns and things that
     // moved away; cells whose class is a static obstacle class keep their evidence.
     const bool static_obstacle = !std::isnan(oclass[s]) && protected_class_[std::size_t(oclass[s])];
     const bool free = passes_[s] >= float(config_.free_min_beams) && !obstacle_hit;
     if (free && !static_obstacle && !std::isnan(olo[s])) olo[s] = std::max(lo, olo[s] + l_free);
-    if (free) clear[s] = 1.f;
-    else if (obstacle_hit) clear[s] = 0.f, bottom[s] = low_z_[s], top[s] = high_z_[s];
+    // Obstacle evidence whose returns all lie above robot height over today's ground was measured
+    // against a ground that has since dropped (at the start the ground is inside the LiDAR's blind
+    // ring, so leaves overhead were the lowest returns): an overhang, not an obstacle.
+    const bool lifted = !obstacle_hit && !static_obstacle && !std::isnan(bottom[s]) && !std::isnan(ground[s]) &&
+                        double(bottom[s]) - double(ground[s]) >= robot_height_;
+    if (lifted) olo[s] = lo, bottom[s] = top[s] = kNaN;
+    // The band is what the object's returns spanned since the cell was last free (one step can see
+    // only an arm's return; the union keeps the whole body's height for the beams to cross).
+    if (free) {
+      clear[s] = 1.f;
+    } else if (obstacle_hit) {
+      const bool fresh = clear[s] != 0.f || std::isnan(bottom[s]);
+      bottom[s] = fresh ? low_z_[s] : std::min(bottom[s], low_z_[s]);
+      top[s] = fresh ? high_z_[s] : std::max(top[s], high_z_[s]);
+      clear[s] = 0.f;
+    }
     if (low_returns_[s] + sky_hits_[s] > 0)
       slo[s] = occupancy_update(std::isnan(slo[s]) ? 0.f : slo[s], sky_hit, l_hit, l_miss, lo, hi);
     obst[s] = olo[s] > occ ? 1.f : 0.f;
@@ -231,7 +254,7 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
     std::fill_n(ng, kNumClasses, 0.f);
     std::fill_n(no, kNumClasses, 0.f);
     passes_[s] = 0.f, low_z_[s] = high_z_[s] = kNaN;
-    obstacle_weight_[s] = sky_hits_[s] = low_returns_[s] = unknown_obstacle_[s] = unknown_high_[s] = 0.f;
+    obstacle_weight_[s] = soft_weight_[s] = sky_hits_[s] = low_returns_[s] = unknown_obstacle_[s] = unknown_high_[s] = 0.f;
     touched_flag_[s] = 0;
   }
 

@@ -51,6 +51,16 @@ PointCloud scene(std::mt19937& rng, double high, double low) {
   return c;
 }
 
+// n scans of `c` from kSensor, the robot standing at the origin.
+void feed(SemanticGrid& grid, const PointCloud& c, int n = 1) {
+  for (int k = 0; k < n; ++k) grid.integrate(c, kSensor), grid.update({0, 0, 0});
+}
+
+float cell(const SemanticGrid& grid, const char* layer, double x, double y) {
+  const GridMap& m = grid.map();
+  return m.data(m.layer(layer))[m.slot(m.lattice({x, y}))];
+}
+
 struct Scene {
   GridConfig config;
   SemanticGrid grid;
@@ -66,10 +76,7 @@ struct Scene {
     c.length = 16.0;
     return c;
   }
-  float at(const char* layer, double x, double y) const {
-    const GridMap& m = grid.map();
-    return m.data(m.layer(layer))[m.slot(m.lattice(Eigen::Vector2d(x, y)))];
-  }
+  float at(const char* layer, double x, double y) const { return cell(grid, layer, x, y); }
 };
 
 }  // namespace
@@ -120,26 +127,20 @@ TEST(SemanticGrid, BranchAboveRobotHeightRemovedBelowKept) {
 
 TEST(SemanticGrid, UnobservedCellsStayUnknownAndObstaclesClearOverTime) {
   SemanticGrid grid(Scene::make_config(), 1.1);
-  const GridMap& m = grid.map();
-  auto at = [&](const char* l, double x, double y) { return m.data(m.layer(l))[m.slot(m.lattice({x, y}))]; };
+  auto at = [&](const char* l, double x, double y) { return cell(grid, l, x, y); };
   PointCloud c;
   for (double x = 0; x < 1; x += 0.05)
     for (double y = 0; y < 1; y += 0.05) add(c, x, y, 0.0, SemanticClass::Ground);
   PointCloud person = c;
   for (double z = 0.2; z < 1.0; z += 0.05) add(person, 0.52, 0.52, z, SemanticClass::Dynamic);
-  grid.integrate(person, kSensor);
-  grid.update({0, 0, 0});
+  feed(grid, person);
   EXPECT_TRUE(std::isnan(at(layer::kGround, 5.0, 5.0)));
   EXPECT_TRUE(std::isnan(at(layer::kElevation, 5.0, 5.0)));
   EXPECT_EQ(at(layer::kObstacle, 0.52, 0.52), 1.f);
   // The person walks away: one scan without it keeps the cell, p_miss clears it within 2 s.
-  grid.integrate(c, kSensor);
-  grid.update({0, 0, 0});
+  feed(grid, c);
   EXPECT_EQ(at(layer::kObstacle, 0.52, 0.52), 1.f);
-  for (int k = 0; k < 20; ++k) {
-    grid.integrate(c, kSensor);
-    grid.update({0, 0, 0});
-  }
+  feed(grid, c, 20);
   EXPECT_EQ(at(layer::kObstacle, 0.52, 0.52), 0.f);
 }
 
@@ -174,8 +175,7 @@ TEST(SemanticGrid, UnlabelledReturnsFollowTheClassLayer) {
   // Camera semantics: points outside the image have class 0. A cell the camera once saw as a
   // stem stays an obstacle on LiDAR returns alone; one it saw as grass does not become one.
   SemanticGrid grid(Scene::make_config(), 1.1);
-  const GridMap& m = grid.map();
-  auto at = [&](const char* l, double x, double y) { return m.data(m.layer(l))[m.slot(m.lattice({x, y}))]; };
+  auto at = [&](const char* l, double x, double y) { return cell(grid, l, x, y); };
   auto scan = [&](SemanticClass seen) {
     PointCloud c;
     for (double x = 0; x < 2; x += 0.05)
@@ -186,12 +186,8 @@ TEST(SemanticGrid, UnlabelledReturnsFollowTheClassLayer) {
     }
     return c;
   };
-  grid.integrate(scan(SemanticClass::Stem), kSensor);
-  grid.update({0, 0, 0});
-  for (int k = 0; k < 30; ++k) {
-    grid.integrate(scan(SemanticClass::Unknown), kSensor);
-    grid.update({0, 0, 0});
-  }
+  feed(grid, scan(SemanticClass::Stem));
+  feed(grid, scan(SemanticClass::Unknown), 30);
   EXPECT_EQ(at(layer::kObstacle, 0.52, 0.52), 1.f);
   EXPECT_EQ(at(layer::kObstacle, 1.52, 0.52), 0.f);
   EXPECT_EQ(at(layer::kObstacleClass, 1.52, 0.52), float(id(SemanticClass::Grass)));
@@ -203,23 +199,18 @@ TEST(SemanticGrid, OverhangSeenBeforeItsGroundIsRemovedLowOneKept) {
   // ground sector, and the sky layer gets no hit. Later only the ground is seen. The elevation map keeps the branch tops; the merged map drops the one
   // higher than the robot (1.1 m) and keeps the one below it (unlabelled, as outside the camera).
   SemanticGrid grid(Scene::make_config(), 1.1);
-  const GridMap& m = grid.map();
-  auto at = [&](const char* l, double x, double y) { return m.data(m.layer(l))[m.slot(m.lattice({x, y}))]; };
+  auto at = [&](const char* l, double x, double y) { return cell(grid, l, x, y); };
   PointCloud branches;
   for (double x = 2.0; x < 3.0; x += 0.02) {
     add(branches, x, 1.02, 1.5, SemanticClass::Unknown);
     add(branches, x, -0.98, 0.9, SemanticClass::Unknown);
   }
-  grid.integrate(branches, kSensor);
-  grid.update({0, 0, 0});
+  feed(grid, branches);
   EXPECT_NEAR(at(layer::kGround, 2.5, 1.02), 1.5, 0.01);
   PointCloud ground;
   for (double x = 1.0; x < 4.0; x += 0.05)
     for (double y = -2.0; y < 2.0; y += 0.05) add(ground, x, y, 0.0, SemanticClass::Unknown);
-  for (int k = 0; k < 5; ++k) {
-    grid.integrate(ground, kSensor);
-    grid.update({0, 0, 0});
-  }
+  feed(grid, ground, 5);
   for (double x = 2.05; x < 2.95; x += 0.1) {
     EXPECT_EQ(at(layer::kSky, x, 1.02), 0.f) << x;  // the sky layer never saw it
     EXPECT_GT(at(layer::kElevation, x, 1.02), 1.4f) << x;
@@ -244,18 +235,11 @@ TEST(SemanticGrid, FreeSpaceClearsAPersonWhoLeftNotAHangingBranch) {
     PointCloud first = ground;
     for (double z = 0.1; z < 1.0; z += 0.03) add(first, 2.05, 0.05, z, SemanticClass::Unknown);
     for (double z = 0.9; z < 1.0; z += 0.02) add(first, 1.55, 0.35, z, SemanticClass::Unknown);
-    for (int k = 0; k < 3; ++k) {
-      grid.integrate(first, kSensor);
-      grid.update({0, 0, 0});
-    }
-    const GridMap& m = grid.map();
-    auto at = [&](const char* l, double x, double y) { return m.data(m.layer(l))[m.slot(m.lattice({x, y}))]; };
+    feed(grid, first, 3);
+    auto at = [&](const char* l, double x, double y) { return cell(grid, l, x, y); };
     EXPECT_EQ(at(layer::kObstacle, 2.05, 0.05), 1.f);
     EXPECT_EQ(at(layer::kObstacle, 1.55, 0.35), 1.f);
-    for (int k = 0; k < 10; ++k) {
-      grid.integrate(ground, kSensor);
-      grid.update({0, 0, 0});
-    }
+    feed(grid, ground, 10);
     return std::array<float, 3>{at(layer::kObstacle, 2.05, 0.05), at(layer::kObstacle, 1.55, 0.35),
                                 at(layer::kClearance, 2.05, 0.05)};
   };
@@ -270,8 +254,7 @@ TEST(SemanticGrid, ReturnsAboveRobotHeightDoNotClearTheObstacleSector) {
   // A trunk seen once low, then only above robot height (its lower part hidden, as at range):
   // returns in the sky sector say nothing about the obstacle sector, so the cell stays an obstacle.
   SemanticGrid grid(Scene::make_config(), 1.1);
-  const GridMap& m = grid.map();
-  auto at = [&](const char* l, double x, double y) { return m.data(m.layer(l))[m.slot(m.lattice({x, y}))]; };
+  auto at = [&](const char* l, double x, double y) { return cell(grid, l, x, y); };
   auto scan = [](double z0, double z1) {
     PointCloud c;
     for (int i = 0; i < 24; ++i)  // 5 cm spacing, off the cell borders; none in the trunk's cell
@@ -280,12 +263,86 @@ TEST(SemanticGrid, ReturnsAboveRobotHeightDoNotClearTheObstacleSector) {
     for (double z = z0; z < z1; z += 0.05) add(c, 0.55, 0.55, z, SemanticClass::Stem);
     return c;
   };
-  grid.integrate(scan(0.2, 1.0), kSensor);
-  grid.update({0, 0, 0});
+  feed(grid, scan(0.2, 1.0));
   EXPECT_EQ(at(layer::kObstacle, 0.55, 0.55), 1.f);
-  for (int k = 0; k < 30; ++k) {
-    grid.integrate(scan(1.5, 2.0), kSensor);
-    grid.update({0, 0, 0});
+  feed(grid, scan(1.5, 2.0), 30);
+  EXPECT_EQ(at(layer::kObstacle, 0.55, 0.55), 1.f);
+}
+
+TEST(SemanticGrid, LeavesTheCameraClassesClearEvidenceFromBeforeItSawThem) {
+  // Hanging leaves at 0.6-0.9 m over (0.55, 0.55), first outside the camera (class 0: provisional
+  // obstacle hits), then classed canopy: evidence against a rigid obstacle (p_soft), which clears
+  // the cell within 1.5 s; p_miss alone would not. A trunk the camera classes stem in 2 of 3
+  // scans and canopy (leaves in front) in the third stays an obstacle.
+  auto run = [](double p_soft) {
+    GridConfig config = Scene::make_config();
+    config.p_soft = p_soft;
+    SemanticGrid grid(config, 1.1);
+    auto at = [&](double x, double y) { return cell(grid, layer::kObstacle, x, y); };
+    auto scan = [](SemanticClass leaves, SemanticClass trunk) {
+      PointCloud c;
+      for (int i = 0; i < 40; ++i)
+        for (int j = 0; j < 24; ++j) add(c, 0.025 + 0.05 * i, 0.025 + 0.05 * j, 0.0, SemanticClass::Ground);
+      for (double z = 0.6; z < 0.9; z += 0.05) add(c, 0.55, 0.55, z, leaves);
+      for (double z = 0.2; z < 0.9; z += 0.05) add(c, 1.55, 0.55, z, trunk);
+      return c;
+    };
+    feed(grid, scan(SemanticClass::Unknown, SemanticClass::Unknown), 10);
+    EXPECT_EQ(at(0.55, 0.55), 1.f);
+    for (int k = 0; k < 15; ++k) {
+      feed(grid, scan(SemanticClass::Canopy, k % 3 == 2 ? SemanticClass::Canopy : SemanticClass::Stem));
+    }
+    return std::array<float, 2>{at(0.55, 0.55), at(1.55, 0.55)};
+  };
+  const auto with = run(GridConfig().p_soft), without = run(0.5);
+  EXPECT_EQ(with[0], 0.f);
+  EXPECT_EQ(with[1], 1.f);
+  EXPECT_EQ(without[0], 1.f);
+}
+
+TEST(SemanticGrid, ProvisionalHitsUnderAGroundThatDropsAreLifted) {
+  // Start of a run, ground inside the LiDAR's blind ring: leaves at 1.3-1.5 m over x in [2, 3] are
+  // their cells' lowest returns, so the ground sits on them and their upper returns are class-less
+  // obstacle hits. Once the ground (z = 0) is seen, every one of those returns is above robot height:
+  // the cells were an overhang, not an obstacle. A branch at 0.9-1.0 m seen the same way stays.
+  SemanticGrid grid(Scene::make_config(), 1.1);
+  auto at = [&](const char* l, double x, double y) { return cell(grid, l, x, y); };
+  PointCloud start;
+  for (double x = 2.01; x < 3.0; x += 0.02)
+    for (double z = 0.0; z < 0.2; z += 0.02) {
+      add(start, x, 0.52, 1.3 + z, SemanticClass::Unknown);
+      add(start, x, -0.48, 0.8 + z, SemanticClass::Unknown);
+    }
+  feed(grid, start, 5);
+  EXPECT_EQ(at(layer::kObstacle, 2.55, 0.52), 1.f);
+  EXPECT_EQ(at(layer::kObstacle, 2.55, -0.48), 1.f);
+  PointCloud later = start;
+  for (double x = 1.01; x < 4.0; x += 0.05)
+    for (double y = -1.98; y < 2.0; y += 0.05) add(later, x, y, 0.0, SemanticClass::Unknown);
+  feed(grid, later, 3);
+  for (double x = 2.05; x < 2.95; x += 0.1) {
+    EXPECT_EQ(at(layer::kObstacle, x, 0.52), 0.f) << x;
+    EXPECT_NEAR(at(layer::kMerged, x, 0.52), 0.0, 0.03) << x;
+    EXPECT_EQ(at(layer::kObstacle, x, -0.48), 1.f) << x;
+    EXPECT_GT(at(layer::kMerged, x, -0.48), 0.8f) << x;
   }
-  EXPECT_EQ(at(layer::kObstacle, 0.55, 0.55), 1.f);
+}
+
+TEST(SemanticGrid, FreeSpaceBandIsThePersonsHeightNotItsLastReturn) {
+  // A person (0.1-1.0 m, class 0) for three scans, then a scan with only an arm's return at 0.95 m
+  // as it walks on, then only the ground: the beams must cross the body's whole height band, not
+  // the arm's single height, for the cell to clear.
+  SemanticGrid grid(Scene::make_config(), 1.1);
+  auto at = [&](double x, double y) { return cell(grid, layer::kObstacle, x, y); };
+  PointCloud ground;
+  for (double x = 0.5; x < 4.0; x += 0.02)
+    for (double y = -0.5; y < 1.0; y += 0.02) add(ground, x, y, 0.0, SemanticClass::Unknown);
+  PointCloud person = ground, arm = ground;
+  for (double z = 0.1; z < 1.0; z += 0.03) add(person, 2.05, 0.05, z, SemanticClass::Unknown);
+  add(arm, 2.05, 0.05, 0.95, SemanticClass::Unknown);
+  feed(grid, person, 3);
+  feed(grid, arm);
+  EXPECT_EQ(at(2.05, 0.05), 1.f);
+  feed(grid, ground, 15);  // 1.5 s; p_miss alone needs 5 s
+  EXPECT_EQ(at(2.05, 0.05), 0.f);
 }

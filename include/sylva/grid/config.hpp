@@ -42,6 +42,8 @@ struct GridConfig {
   double class_log_odds_limit = 40.0;  // |L| bound, so a class can still take over
   // ON §IV-E: obstacle and sky occupancy log-odds.
   double p_hit = 0.85, p_miss = 0.47;
+  // A step whose obstacle-sector returns are all of non-obstacle classes (camera): p_soft on top.
+  double p_soft = 0.4;
   double log_odds_min = -2.0, log_odds_max = 6.0;
   double occupied_log_odds = 0.0;     // binary layers: L > this
   double min_obstacle_weight = 1.0;   // obstacle-class weight (sum of confidences) a cell needs in a scan to count as hit
@@ -75,7 +77,7 @@ struct GridConfig {
     v("ground_filter_radius", ground_filter_radius);
     v("ground_max_step", ground_max_step); v("obstacle_threshold", obstacle_threshold);
     v("robot_height", robot_height); v("max_height", max_height); v("probability_clamp", probability_clamp);
-    v("class_log_odds_limit", class_log_odds_limit); v("p_hit", p_hit); v("p_miss", p_miss);
+    v("class_log_odds_limit", class_log_odds_limit); v("p_hit", p_hit); v("p_miss", p_miss); v("p_soft", p_soft);
     v("log_odds_min", log_odds_min); v("log_odds_max", log_odds_max); v("occupied_log_odds", occupied_log_odds);
     v("min_obstacle_weight", min_obstacle_weight); v("min_sky_hits", min_sky_hits);
     v("unknown_is_obstacle", unknown_is_obstacle); v("unknown_min_height", unknown_min_height);

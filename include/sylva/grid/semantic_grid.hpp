@@ -91,7 +91,7 @@ class SemanticGrid {
   std::vector<float> passes_;             // beams that crossed a cell within its obstacle band, this step
   std::vector<std::uint32_t> slots_;  // per hit; kOutside if outside the window
   double base_z_ = 0.0;
-  std::vector<float> counts_ground_, counts_obstacle_, obstacle_weight_, unknown_obstacle_, unknown_high_, sky_hits_, low_returns_, low_z_, high_z_;
+  std::vector<float> counts_ground_, counts_obstacle_, obstacle_weight_, soft_weight_, unknown_obstacle_, unknown_high_, sky_hits_, low_returns_, low_z_, high_z_;
   std::vector<std::uint8_t> touched_flag_;
   std::vector<std::uint32_t> touched_;
   std::uint64_t steps_ = 0;
