@@ -59,6 +59,7 @@ SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
   clearance_ = map_.add_layer(layer::kClearance, kNaN);
   obstacle_bottom_ = map_.add_layer(layer::kObstacleBottom, kNaN);
   obstacle_top_ = map_.add_layer(layer::kObstacleTop, kNaN);
+  provisional_ = map_.add_layer(layer::kObstacleProvisional, kNaN);
   elevation_ = map_.add_layer(layer::kElevation, kNaN);
   elevation_var_ = map_.add_layer(layer::kElevationVariance, kNaN);
   elevation_scan_ = map_.add_layer("elevation_scan", kNaN);
@@ -192,6 +193,7 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
   std::vector<float>& clear = map_.data(clearance_);
   std::vector<float>& bottom = map_.data(obstacle_bottom_);
   std::vector<float>& top = map_.data(obstacle_top_);
+  std::vector<float>& prov = map_.data(provisional_);
   const float l_hit = logit(config_.p_hit), l_miss = logit(config_.p_miss), l_free = logit(config_.p_free),
               l_soft = logit(config_.p_soft);
   const float lo = float(config_.log_odds_min), hi = float(config_.log_odds_max), occ = float(config_.occupied_log_odds);
@@ -211,6 +213,7 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
     // ON §IV-E: LiDAR returns of this step combined with the obstacle-sector class layer: returns
     // without a class of their own count when the cell's accumulated class is an obstacle class.
     // A cell no class has reached yet counts them too with unknown_is_obstacle (conservative).
+    const bool confirmed = obstacle_weight_[s] > 0.f;  // a return of an obstacle class, or geometry only
     if (std::isnan(oclass[s]))
       obstacle_weight_[s] += config_.unknown_is_obstacle ? unknown_high_[s] : 0.f;
     else if (obstacle_class_[std::size_t(oclass[s])])
@@ -219,10 +222,13 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
     const bool sky_hit = sky_hits_[s] >= float(config_.min_sky_hits);
     // "p_miss for every cell" (ON §IV-E): every cell with a return below robot height this step; a
     // cell seen only above (a trunk's crown part at range) says nothing about its obstacle sector.
+    // Evidence from class-less returns only (before the camera saw the cell) is provisional.
+    if (obstacle_hit) prov[s] = confirmed ? 0.f : (std::isnan(prov[s]) ? 1.f : prov[s]);
     // A step whose obstacle-sector returns the camera classed only as non-obstacle classes (leaves,
-    // tall grass) is evidence against a rigid obstacle, stronger than p_miss: it clears what
-    // class-less returns from before the camera saw the cell had raised (p_hit(i, j) per cell).
-    const bool soft = !obstacle_hit && soft_weight_[s] >= float(config_.min_obstacle_weight);
+    // tall grass) is evidence against a provisional obstacle, stronger than p_miss: it clears what
+    // class-less returns had raised (p_hit(i, j) per cell). Not against classed evidence: a class
+    // source that labels every point (the network) calls a trunk grass now and then.
+    const bool soft = !obstacle_hit && prov[s] == 1.f && soft_weight_[s] >= float(config_.min_obstacle_weight);
     if (low_returns_[s] > 0 || obstacle_hit)
       olo[s] = occupancy_update(std::isnan(olo[s]) ? 0.f : olo[s], obstacle_hit, l_hit, l_miss, lo, hi) + (soft ? l_soft : 0.f);
     if (soft) olo[s] = std::max(lo, olo[s]);
@@ -236,11 +242,11 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
     // ring, so leaves overhead were the lowest returns): an overhang, not an obstacle.
     const bool lifted = !obstacle_hit && !static_obstacle && !std::isnan(bottom[s]) && !std::isnan(ground[s]) &&
                         double(bottom[s]) - double(ground[s]) >= robot_height_;
-    if (lifted) olo[s] = lo, bottom[s] = top[s] = kNaN;
+    if (lifted) olo[s] = lo, bottom[s] = top[s] = prov[s] = kNaN;
     // The band is what the object's returns spanned since the cell was last free (one step can see
     // only an arm's return; the union keeps the whole body's height for the beams to cross).
     if (free) {
-      clear[s] = 1.f;
+      clear[s] = 1.f, prov[s] = kNaN;
     } else if (obstacle_hit) {
       const bool fresh = clear[s] != 0.f || std::isnan(bottom[s]);
       bottom[s] = fresh ? low_z_[s] : std::min(bottom[s], low_z_[s]);

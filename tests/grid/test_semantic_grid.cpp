@@ -273,30 +273,33 @@ TEST(SemanticGrid, LeavesTheCameraClassesClearEvidenceFromBeforeItSawThem) {
   // Hanging leaves at 0.6-0.9 m over (0.55, 0.55), first outside the camera (class 0: provisional
   // obstacle hits), then classed canopy: evidence against a rigid obstacle (p_soft), which clears
   // the cell within 1.5 s; p_miss alone would not. A trunk the camera classes stem in 2 of 3
-  // scans and canopy (leaves in front) in the third stays an obstacle.
+  // scans and canopy (leaves in front) in the third stays an obstacle, and so does one classed stem
+  // from the start and then canopy for 15 scans: classed evidence is not provisional.
   auto run = [](double p_soft) {
     GridConfig config = Scene::make_config();
     config.p_soft = p_soft;
     SemanticGrid grid(config, 1.1);
     auto at = [&](double x, double y) { return cell(grid, layer::kObstacle, x, y); };
-    auto scan = [](SemanticClass leaves, SemanticClass trunk) {
+    auto scan = [](SemanticClass leaves, SemanticClass trunk, SemanticClass classed) {
       PointCloud c;
       for (int i = 0; i < 40; ++i)
         for (int j = 0; j < 24; ++j) add(c, 0.025 + 0.05 * i, 0.025 + 0.05 * j, 0.0, SemanticClass::Ground);
       for (double z = 0.6; z < 0.9; z += 0.05) add(c, 0.55, 0.55, z, leaves);
       for (double z = 0.2; z < 0.9; z += 0.05) add(c, 1.55, 0.55, z, trunk);
+      for (double z = 0.2; z < 0.9; z += 0.05) add(c, 0.55, 0.95, z, classed);
       return c;
     };
-    feed(grid, scan(SemanticClass::Unknown, SemanticClass::Unknown), 10);
+    feed(grid, scan(SemanticClass::Unknown, SemanticClass::Unknown, SemanticClass::Stem), 10);
     EXPECT_EQ(at(0.55, 0.55), 1.f);
-    for (int k = 0; k < 15; ++k) {
-      feed(grid, scan(SemanticClass::Canopy, k % 3 == 2 ? SemanticClass::Canopy : SemanticClass::Stem));
-    }
-    return std::array<float, 2>{at(0.55, 0.55), at(1.55, 0.55)};
+    for (int k = 0; k < 15; ++k)
+      feed(grid, scan(SemanticClass::Canopy, k % 3 == 2 ? SemanticClass::Canopy : SemanticClass::Stem,
+                      SemanticClass::Canopy));
+    return std::array<float, 3>{at(0.55, 0.55), at(1.55, 0.55), at(0.55, 0.95)};
   };
   const auto with = run(GridConfig().p_soft), without = run(0.5);
   EXPECT_EQ(with[0], 0.f);
   EXPECT_EQ(with[1], 1.f);
+  EXPECT_EQ(with[2], 1.f);
   EXPECT_EQ(without[0], 1.f);
 }
 

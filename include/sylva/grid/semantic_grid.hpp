@@ -33,8 +33,9 @@ inline constexpr const char* kObstacleLogOdds = "obstacle_log_odds";  // §IV-E
 inline constexpr const char* kSkyLogOdds = "sky_log_odds";
 inline constexpr const char* kObstacle = "obstacle";  // binary 0/1
 inline constexpr const char* kSky = "sky";            // binary 0/1
-inline constexpr const char* kObstacleBottom = "obstacle_bottom";  // lowest obstacle-sector return of the last hit (world z)
+inline constexpr const char* kObstacleBottom = "obstacle_bottom";  // lowest obstacle-sector return since last free (world z)
 inline constexpr const char* kObstacleTop = "obstacle_top";        // highest one
+inline constexpr const char* kObstacleProvisional = "obstacle_provisional";  // 1: its hits were all class-less
 inline constexpr const char* kClearance = "clearance";  // 1: beams crossed that band with no obstacle return (gone); 0: hit since
 inline constexpr const char* kElevation = "elevation";  // baseline elevation map
 inline constexpr const char* kElevationVariance = "elevation_variance";
@@ -81,7 +82,7 @@ class SemanticGrid {
   GridConfig config_;
   double robot_height_;
   GridMap map_;
-  int ground_min_, ground_min_all_, ground_floor_, ground_, ground_class_, obstacle_class_l_, obstacle_lo_, sky_lo_, obstacle_, sky_, clearance_, obstacle_bottom_, obstacle_top_, elevation_,
+  int ground_min_, ground_min_all_, ground_floor_, ground_, ground_class_, obstacle_class_l_, obstacle_lo_, sky_lo_, obstacle_, sky_, clearance_, obstacle_bottom_, obstacle_top_, provisional_, elevation_,
       elevation_var_, elevation_scan_, merged_, slope_elevation_, slope_merged_;
   std::vector<int> ground_class_layers_, obstacle_class_layers_;
   std::vector<bool> obstacle_class_, traversable_class_, protected_class_;
