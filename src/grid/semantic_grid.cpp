@@ -148,6 +148,14 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
   } else {
     circular_mean_filter(map_, ground_min_, ground_, config_.ground_filter_radius, ground_min_all_);
   }
+  // Nothing returns from below the ground, so a cell's lowest return bounds its ground: the mean
+  // filter must not lift it above that (next to a low log, whose top cells raise the mean, the
+  // log's own returns would fall under unknown_min_height).
+  {
+    std::vector<float>& ground = map_.data(ground_);
+    for (std::size_t s = 0; s < ground.size(); ++s)
+      if (gmin[s] < ground[s]) ground[s] = gmin[s];
+  }
 
   // ON §IV-C: sectors relative to the smoothed ground; per-cell hits of this step.
   const std::vector<float>& ground = map_.data(ground_);

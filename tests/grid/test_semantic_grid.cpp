@@ -349,3 +349,22 @@ TEST(SemanticGrid, FreeSpaceBandIsThePersonsHeightNotItsLastReturn) {
   feed(grid, ground, 15);  // 1.5 s; p_miss alone needs 5 s
   EXPECT_EQ(at(2.05, 0.05), 0.f);
 }
+
+TEST(SemanticGrid, GroundStaysBelowItsCellsLowestReturn) {
+  // A log 0.13 m high lies over x in [1.5, 1.8) (only its top is seen, the ground beside it at 0);
+  // the cell in front of it holds ground returns and one class-less return of the log's side at
+  // 0.11 m. The log's top cells raise the mean filter; the cell's own ground returns say its ground
+  // is at 0, so that return is 0.11 m above it, an obstacle hit (over unknown_min_height).
+  SemanticGrid grid(Scene::make_config(), 1.1);
+  PointCloud c;
+  for (double x = 0.025; x < 3.0; x += 0.05)
+    for (double y = 0.025; y < 1.0; y += 0.05) add(c, x, y, x >= 1.5 && x < 1.8 ? 0.13 : 0.0, SemanticClass::Unknown);
+  add(c, 1.46, 0.45, 0.11, SemanticClass::Unknown);
+  feed(grid, c, 3);
+  for (double x = 0.05; x < 3.0; x += 0.1)
+    for (double y = 0.05; y < 1.0; y += 0.1)
+      EXPECT_LE(cell(grid, layer::kGround, x, y), cell(grid, layer::kGroundMin, x, y) + 1e-6f) << x << " " << y;
+  EXPECT_NEAR(cell(grid, layer::kGround, 1.45, 0.45), 0.0, 1e-3);
+  EXPECT_EQ(cell(grid, layer::kObstacle, 1.45, 0.45), 1.f);
+  EXPECT_EQ(cell(grid, layer::kObstacle, 1.25, 0.45), 0.f);
+}
