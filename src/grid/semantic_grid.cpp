@@ -151,14 +151,11 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
   // Nothing returns from below the ground, so a cell's lowest return bounds its ground: the mean
   // filter must not lift it above that (next to a low log, whose top cells raise the mean, the
   // log's own returns would fall under unknown_min_height).
-  {
-    std::vector<float>& ground = map_.data(ground_);
-    for (std::size_t s = 0; s < ground.size(); ++s)
-      if (gmin[s] < ground[s]) ground[s] = gmin[s];
-  }
+  std::vector<float>& ground = map_.data(ground_);
+  for (std::size_t s = 0; s < ground.size(); ++s)
+    if (gmin[s] < ground[s]) ground[s] = gmin[s];
 
   // ON §IV-C: sectors relative to the smoothed ground; per-cell hits of this step.
-  const std::vector<float>& ground = map_.data(ground_);
   for (std::size_t k = 0; k < hits_.size(); ++k) {
     if (slots_[k] == kOutside) continue;
     const Hit& h = hits_[k];
@@ -228,8 +225,6 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
       obstacle_weight_[s] += unknown_obstacle_[s];
     const bool obstacle_hit = obstacle_weight_[s] >= float(config_.min_obstacle_weight);
     const bool sky_hit = sky_hits_[s] >= float(config_.min_sky_hits);
-    // "p_miss for every cell" (ON §IV-E): every cell with a return below robot height this step; a
-    // cell seen only above (a trunk's crown part at range) says nothing about its obstacle sector.
     // Evidence from class-less returns only (before the camera saw the cell) is provisional.
     if (obstacle_hit) prov[s] = confirmed ? 0.f : (std::isnan(prov[s]) ? 1.f : prov[s]);
     // A step whose obstacle-sector returns the camera classed only as non-obstacle classes (leaves,
@@ -237,9 +232,11 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
     // class-less returns had raised (p_hit(i, j) per cell). Not against classed evidence: a class
     // source that labels every point (the network) calls a trunk grass now and then.
     const bool soft = !obstacle_hit && prov[s] == 1.f && soft_weight_[s] >= float(config_.min_obstacle_weight);
+    // "p_miss for every cell" (ON §IV-E): every cell with a return below robot height this step; a
+    // cell seen only above (a trunk's crown part at range) says nothing about its obstacle sector.
     if (low_returns_[s] > 0 || obstacle_hit)
-      olo[s] = occupancy_update(std::isnan(olo[s]) ? 0.f : olo[s], obstacle_hit, l_hit, l_miss, lo, hi) + (soft ? l_soft : 0.f);
-    if (soft) olo[s] = std::max(lo, olo[s]);
+      olo[s] = occupancy_update(std::isnan(olo[s]) ? 0.f : olo[s], obstacle_hit, l_hit, l_miss + (soft ? l_soft : 0.f),
+                                lo, hi);
     // Free space from the beams (carve()): clears placeholders of class-less returns and things that
     // moved away; cells whose class is a static obstacle class keep their evidence.
     const bool static_obstacle = !std::isnan(oclass[s]) && protected_class_[std::size_t(oclass[s])];

@@ -830,7 +830,7 @@ World generate_world(const WorldConfig& cfg) {
       };
       Eigen::Vector3d out = p2 - p1;
       out.z() = 0;
-      Eigen::Vector3d tip = p2 + out.normalized() * rng.uniform(0.2, 0.8);  // level: stays 1-2.5 m up
+      Eigen::Vector3d tip = p2 + out.normalized() * rng.uniform(0.2, 0.8);  // level: stays at the branch's height
       // Over the trail the branch keeps the clearance (the terrain beside a cut trail can be
       // higher than its surface): lift the free end until it does.
       for (int it = 0; it < 6; ++it) {
