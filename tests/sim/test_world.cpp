@@ -119,6 +119,24 @@ double polyline_length(const std::vector<Eigen::Vector2d>& p) {
 
 // ---------------------------------------------------------------------------
 
+// Samples of every primitive but grass inside the driving corridor (trail_width - 0.6 m wide)
+// lower than `below` above the terrain.
+int blocked_in_corridor(const World& w, double trail_width, double below) {
+  auto corridor = [&](const Eigen::Vector3f& p) {
+    return w.trail_distance(p.x(), p.y()) < trail_width / 2 - 0.3 && p.z() - w.terrain.height(p.x(), p.y()) < below;
+  };
+  int blocked = 0;
+  for (const auto& k : w.cones) {
+    if (k.label == id(SemanticClass::Grass)) continue;
+    for (float f = 0; f <= 1.0f; f += 0.125f) blocked += corridor(k.p0 + f * (k.p1 - k.p0));
+  }
+  for (const auto& d : w.discs) blocked += d.label != id(SemanticClass::Grass) && corridor(d.center);
+  for (const auto& s : w.spheres) blocked += corridor(s.center);
+  for (const auto& m : w.meshes)
+    for (const auto& v : m.vertices) blocked += corridor(v);
+  return blocked;
+}
+
 TEST(Heightfield, BilinearPlaneNormalAndClamp) {
   Heightfield hf;
   hf.origin = Eigen::Vector2d(-2, -1);
@@ -300,21 +318,9 @@ TEST(GenerateWorld, EveryClassPresentAndOverhangsExist) {
   std::printf("  %d branch segments over the trail centre (%.0f branches expected)\n", over, expected);
   EXPECT_GE(over, 0.5 * expected);
 
-  // The driving corridor (trail_width - 0.6 m wide) is clear below 0.9 m of everything but grass
-  // (the overhanging branches are higher).
-  auto corridor = [&](const Eigen::Vector3f& p) {
-    return w.trail_distance(p.x(), p.y()) < c.trail_width_m / 2 - 0.3 && p.z() - w.terrain.height(p.x(), p.y()) < 0.9;
-  };
-  int blocked = 0;
-  for (const auto& k : w.cones) {
-    if (k.label == id(SemanticClass::Grass)) continue;
-    for (float f = 0; f <= 1.0f; f += 0.125f) blocked += corridor(k.p0 + f * (k.p1 - k.p0));
-  }
-  for (const auto& d : w.discs) blocked += d.label != id(SemanticClass::Grass) && corridor(d.center);
-  for (const auto& s : w.spheres) blocked += corridor(s.center);
-  for (const auto& m : w.meshes)
-    for (const auto& v : m.vertices) blocked += corridor(v);
-  EXPECT_EQ(blocked, 0);
+  // The driving corridor is clear below 0.9 m of everything but grass (the overhanging branches
+  // are higher).
+  EXPECT_EQ(blocked_in_corridor(w, c.trail_width_m, 0.9), 0);
 
   // The person walks where the platform drives.
   const auto& p = w.people[0];
@@ -330,23 +336,14 @@ TEST(GenerateWorld, TrailClearanceIsKeptForTheRobot) {
   c.trail_clearance_m = 1.2;
   c.overhanging_branches_per_100m = 12;
   const World w = generate_world(c);
-  auto corridor = [&](const Eigen::Vector3f& p) {
-    return w.trail_distance(p.x(), p.y()) < c.trail_width_m / 2 - 0.3 &&
-           p.z() - w.terrain.height(p.x(), p.y()) < c.trail_clearance_m - 0.06;
-  };
-  int blocked = 0, over = 0;
+  EXPECT_EQ(blocked_in_corridor(w, c.trail_width_m, c.trail_clearance_m - 0.06), 0);
+  int over = 0;
   for (const auto& k : w.cones) {
     if (k.label == id(SemanticClass::Grass)) continue;
-    for (float f = 0; f <= 1.0f; f += 0.125f) blocked += corridor(k.p0 + f * (k.p1 - k.p0));
     const Eigen::Vector3f m = 0.5f * (k.p0 + k.p1);
     const double z = m.z() - w.terrain.height(m.x(), m.y());
     over += w.trail_distance(m.x(), m.y()) < c.trail_width_m / 4 && z > 1.2 && z < 3.0;
   }
-  for (const auto& d : w.discs) blocked += d.label != id(SemanticClass::Grass) && corridor(d.center);
-  for (const auto& s : w.spheres) blocked += corridor(s.center);
-  for (const auto& m : w.meshes)
-    for (const auto& v : m.vertices) blocked += corridor(v);
-  EXPECT_EQ(blocked, 0);
   EXPECT_GT(over, 10);
 }
 
