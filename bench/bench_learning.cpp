@@ -22,7 +22,7 @@
 #include "sylva/io/kitti.hpp"
 #include "sylva/learning/classifier.hpp"
 #include "sylva/learning/labels.hpp"
-#include "sylva/learning/metrics.hpp"
+#include "sylva/eval/classification_metrics.hpp"
 #include "sylva/sim/lidar.hpp"
 #include "sylva/sim/scene.hpp"
 #include "sylva/sim/sequence.hpp"
@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
     else
       std::printf("note: %s absent, RELLIS row skipped\n", rellis.c_str());
 
-    learning::Metrics kitti;
+    eval::ClassificationMetrics kitti;
     int kitti_scans = 0;
     for (int f = 0; f < 3; ++f) {
       char stem[16];

@@ -1,5 +1,7 @@
 #include "view_command.hpp"
 
+#include "interrupt.hpp"
+
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -32,8 +34,6 @@ using nlohmann::json;
 
 namespace {
 
-std::atomic<bool> g_view_stop{false};
-extern "C" void on_view_signal(int) { g_view_stop.store(true); }
 
 // What the page fetches: /api/scene.json (everything but the points) and /api/points.bin.
 struct Scene {
@@ -205,17 +205,12 @@ int run_view(const ViewArgs& args) {
   socklen_t len = sizeof addr;
   getsockname(sock, reinterpret_cast<sockaddr*>(&addr), &len);
 
-  g_view_stop.store(false);
-  struct sigaction sa {}, old_int {}, old_term {};
-  sa.sa_handler = on_view_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int);
-  sigaction(SIGTERM, &sa, &old_term);
+  const InterruptGuard interrupt;
   std::printf("sylva view: %s on http://127.0.0.1:%d/ (%zu of %zu map points; Ctrl-C to stop)\n", args.dir.c_str(),
               int(ntohs(addr.sin_port)), std::size_t(scene.meta.value("/points/count"_json_pointer, 0)),
               std::size_t(scene.meta.value("/points/total"_json_pointer, 0)));
   std::fflush(stdout);
-  while (!g_view_stop.load()) {
+  while (!interrupt.stop().load()) {
     pollfd p{sock, POLLIN, 0};
     if (::poll(&p, 1, 200) <= 0) continue;  // timeout or EINTR: check the flag
     const int fd = ::accept4(sock, nullptr, nullptr, SOCK_CLOEXEC);
@@ -228,8 +223,6 @@ int run_view(const ViewArgs& args) {
     ::close(fd);
   }
   ::close(sock);
-  sigaction(SIGINT, &old_int, nullptr);
-  sigaction(SIGTERM, &old_term, nullptr);
   std::printf("sylva view: stopped\n");
   return 0;
 }

@@ -304,4 +304,17 @@ nlohmann::json to_json(const TrajectoryMetrics& m) {
           {"aligned_with", to_string(m.aligned_with)}};
 }
 
+nlohmann::json odometry_block(const io::Trajectory& gt, const io::Trajectory& est) {
+  MetricsOptions opt;
+  opt.align = Alignment::SE3;
+  const nlohmann::json j = to_json(evaluate(gt, est, opt));
+  return {{"ate_rmse_m", j["ate_rmse_m"]},
+          {"rpe_percent", j["rpe_percent"]},
+          {"rpe_percent_by_length", j["rpe_percent_by_length"]},
+          {"path_length_m", j["path_length_m"]},
+          {"rpe_delta_m", j["rpe_delta_m"]},
+          {"rpe", j["rpe"]},
+          {"ate", j["ate"]}};
+}
+
 }  // namespace sylva::eval

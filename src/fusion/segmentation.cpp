@@ -9,31 +9,6 @@
 
 namespace sylva::fusion {
 
-std::uint8_t ClassMap::operator()(int model_id) const {
-  const auto it = to_sylva.find(model_id);
-  return it == to_sylva.end() ? 0 : it->second;
-}
-
-ClassMap load_class_map(const std::string& path) {
-  const ConfigNode root = parse_yaml_file(path);
-  ClassMap m;
-  for (const auto& [key, node] : root.map) {
-    if (key != "to_sylva") continue;
-    if (node.kind != ConfigNode::Kind::Map) throw Error("'to_sylva' must be a map of class ids", path);
-    for (const auto& [from, to] : node.map) {
-      try {
-        const int a = std::stoi(from), b = std::stoi(to.scalar);
-        if (b < 0 || b >= kNumClasses) throw Error("sylva class id out of range");
-        m.to_sylva[a] = std::uint8_t(b);
-      } catch (const std::exception&) {
-        throw Error("bad class id mapping '" + from + ": " + to.scalar + "'", path + ":" + std::to_string(to.line));
-      }
-    }
-  }
-  if (m.to_sylva.empty()) throw Error("class map has no 'to_sylva' entries", path);
-  return m;
-}
-
 namespace {
 
 void check_gray(const io::Image8& img, const char* what) {

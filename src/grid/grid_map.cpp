@@ -19,6 +19,18 @@ int GridMap::add_layer(const std::string& name, float empty) {
   return int(names_.size()) - 1;
 }
 
+GridMap GridMap::with_layers(const std::vector<std::string>& names) const {
+  GridMap m(resolution_, n_);
+  m.origin_ = origin_;
+  for (const std::string& name : names) {
+    const int l = layer(name);
+    m.names_.push_back(name);
+    m.empty_.push_back(empty_[std::size_t(l)]);
+    m.data_.push_back(data_[std::size_t(l)]);
+  }
+  return m;
+}
+
 int GridMap::layer(const std::string& name) const {
   const auto it = std::find(names_.begin(), names_.end(), name);
   if (it == names_.end()) throw Error("no such grid layer", name);

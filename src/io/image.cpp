@@ -3,6 +3,7 @@
 #include <csetjmp>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 
 #include <png.h>
 
@@ -128,6 +129,32 @@ void write_npy(const std::string& path, const std::vector<float>& values, int ro
 }
 void write_npy(const std::string& path, const std::vector<std::uint8_t>& values, int rows, int cols) {
   write_npy_impl(path, values, rows, cols, "|u1");
+}
+
+std::vector<float> read_npy(const std::string& path, int rows, int cols) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error("cannot open", path);
+  char magic[8];
+  f.read(magic, 8);
+  if (!f || std::memcmp(magic, "\x93NUMPY", 6) != 0) throw Error("not a .npy file", path);
+  unsigned char len[2];
+  f.read(reinterpret_cast<char*>(len), 2);
+  std::string header(std::size_t(len[0] | (len[1] << 8)), '\0');
+  f.read(header.data(), std::streamsize(header.size()));
+  const bool f4 = header.find("'<f4'") != std::string::npos, u1 = header.find("'|u1'") != std::string::npos;
+  if (!f || (!f4 && !u1) || header.find("'fortran_order': False") == std::string::npos)
+    throw Error("unsupported .npy layout (float32 or uint8, C order)", path);
+  const std::size_t n = std::size_t(rows) * std::size_t(cols);
+  std::vector<float> out(n);
+  if (f4) {
+    f.read(reinterpret_cast<char*>(out.data()), std::streamsize(n * 4));
+  } else {
+    std::vector<std::uint8_t> b(n);
+    f.read(reinterpret_cast<char*>(b.data()), std::streamsize(n));
+    for (std::size_t i = 0; i < n; ++i) out[i] = b[i];
+  }
+  if (!f) throw Error("truncated .npy raster (expected " + std::to_string(rows) + "x" + std::to_string(cols) + ")", path);
+  return out;
 }
 
 }  // namespace sylva::io

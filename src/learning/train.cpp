@@ -50,10 +50,10 @@ torch::Tensor loss_of(const torch::Tensor& out, const VoxelScan& v, double sem_w
   return loss;
 }
 
-Metrics validate(Classifier::Impl& impl, const std::vector<std::pair<std::string, int>>& frames) {
+eval::ClassificationMetrics validate(Classifier::Impl& impl, const std::vector<std::pair<std::string, int>>& frames) {
   impl.net->eval();
   impl.refold();
-  Metrics m;
+  eval::ClassificationMetrics m;
   for (const auto& f : frames) {
     const Scan s = load_scan(f);
     const Classification c = predict(impl, s.points);

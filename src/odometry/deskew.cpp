@@ -170,7 +170,8 @@ std::vector<Eigen::Vector3d> deskew_constant_velocity(const std::vector<Eigen::V
 }
 
 PointCloud redeskew(const PointCloud& scan_B, const SE3& T_start, double t_start, const SE3& T_end, double t_end,
-                    double min_range, double max_range, const Eigen::Vector3d& sensor_origin_B) {
+                    double min_range, double max_range, const Eigen::Vector3d& sensor_origin_B,
+                    std::vector<std::uint32_t>* kept) {
   std::vector<std::size_t> keep;
   keep.reserve(scan_B.size());
   const double lo = min_range * min_range, hi = max_range * max_range;
@@ -179,6 +180,7 @@ PointCloud redeskew(const PointCloud& scan_B, const SE3& T_start, double t_start
     if (std::isfinite(r2) && r2 >= lo && r2 <= hi) keep.push_back(i);
   }
   PointCloud out = select(scan_B, keep);
+  if (kept) kept->assign(keep.begin(), keep.end());
   if (!out.has_time()) return out;
   const double span = t_end - t_start;
   // §3: pose at t_i by interpolation in se(3) (interpolate() with its log taken once), then to the

@@ -123,4 +123,8 @@ TrajectoryMetrics evaluate(const io::Trajectory& ref, const io::Trajectory& est,
 // rpe_percent, rpe_percent_by_length {"1": .., ...}, path_length_m, associated_poses, aligned_with.
 nlohmann::json to_json(const TrajectoryMetrics& m);
 
+// The report's "odometry" block (ARCHITECTURE.md): ATE after SE(3) alignment, RPE, path length.
+// Throws sylva::Error where no SE(3) alignment exists (e.g. a path that has not moved yet).
+nlohmann::json odometry_block(const io::Trajectory& gt, const io::Trajectory& est);
+
 }  // namespace sylva::eval

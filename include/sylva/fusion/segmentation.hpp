@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sylva/core/class_map.hpp"
 #include "sylva/io/image.hpp"
 
 namespace sylva::fusion {
@@ -22,13 +23,6 @@ struct Segmentation {
   float confidence_at(int u, int v) const { return confidence[std::size_t(v) * width + u]; }
 };
 
-// A model's class ids -> sylva class ids. YAML as data/classes/*.yaml: a map `to_sylva: {id: sylva_id}`;
-// ids the file does not list map to 0 (unknown).
-struct ClassMap {
-  std::map<int, std::uint8_t> to_sylva;
-  std::uint8_t operator()(int model_id) const;
-};
-ClassMap load_class_map(const std::string& path);  // throws sylva::Error naming the file and key
 
 // Injected errors for the ground-truth back end (so fusion is tested against realistic errors).
 struct NoiseConfig {

@@ -44,6 +44,8 @@ class GridMap {
   std::size_t slot(int i, int j) const { return slot(Eigen::Vector2i(origin_.x() + i, origin_.y() + j)); }
   Eigen::Vector2d center(const Eigen::Vector2i& g) const { return (g.cast<double>().array() + 0.5).matrix() * resolution_; }
 
+  // A map with only the named layers (same window, same slots): a snapshot for an observer.
+  GridMap with_layers(const std::vector<std::string>& names) const;
   // Layer values in window order (row j = y, column i = x, from the origin): a copy for output.
   std::vector<float> unwrapped(int layer) const;
 

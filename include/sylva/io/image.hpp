@@ -20,5 +20,7 @@ Image8 read_png(const std::string& path);
 // A float32 C-order 2-D array in NumPy's .npy v1.0 format (rows, cols); atomic.
 void write_npy(const std::string& path, const std::vector<float>& values, int rows, int cols);
 void write_npy(const std::string& path, const std::vector<std::uint8_t>& values, int rows, int cols);
+// A float32 or uint8 2-D .npy (C order) of the expected shape, as floats; throws sylva::Error naming the file.
+std::vector<float> read_npy(const std::string& path, int rows, int cols);
 
 }  // namespace sylva::io

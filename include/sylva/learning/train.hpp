@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "sylva/learning/config.hpp"
-#include "sylva/learning/metrics.hpp"
+#include "sylva/eval/classification_metrics.hpp"
 
 namespace sylva::learning {
 
@@ -25,7 +25,7 @@ struct TrainResult {
   double first_loss = 0, last_loss = 0;  // mean of the first / last 10 % of iterations run now
   double seconds = 0;
   double best_val_miou = 0;
-  Metrics val;  // at the last validation
+  eval::ClassificationMetrics val;  // at the last validation
 };
 
 TrainResult train(const TrainRun& run);

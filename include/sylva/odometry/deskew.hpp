@@ -2,6 +2,7 @@
 // IMU motion model (D4.4 eq. 1-9), scan averaging (§2.2.1), deskewing (eq. 10),
 // constant-velocity deskewing (KISS-ICP) and re-deskewing by se(3) interpolation (§3).
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -75,9 +76,11 @@ std::vector<Eigen::Vector3d> deskew_constant_velocity(const std::vector<Eigen::V
 // D4.4 §3: re-deskews a scan (base frame, times relative to scan.stamp) with the optimised base poses
 // T_start (at t_start) and T_end (at t_end) by se(3) interpolation, keeping the points whose range
 // from the sensor origin (sensor_origin_B, base frame) is within [min_range, max_range].
-// The result is in the base frame at t_end, with all fields of the kept points.
+// The result is in the base frame at t_end, with all fields of the kept points; `kept` (optional)
+// receives the input index of each output point.
 PointCloud redeskew(const PointCloud& scan_B, const SE3& T_start, double t_start, const SE3& T_end, double t_end,
                     double min_range, double max_range,
-                    const Eigen::Vector3d& sensor_origin_B = Eigen::Vector3d::Zero());
+                    const Eigen::Vector3d& sensor_origin_B = Eigen::Vector3d::Zero(),
+                    std::vector<std::uint32_t>* kept = nullptr);
 
 }  // namespace sylva::odometry

@@ -1,0 +1,33 @@
+#pragma once
+// The files the commands write into --out (docs/formats.md), each atomically.
+#include <optional>
+#include <string>
+
+#include "sylva/eval/grid_truth.hpp"
+#include "sylva/grid/semantic_grid.hpp"
+#include "sylva/io/trajectory.hpp"
+#include "sylva/map/vdb_map.hpp"
+#include "sylva/pipeline/frame.hpp"
+
+namespace sylva::pipeline {
+
+// trajectory.tum (+ trajectory.kitti).
+void write_trajectory(const std::string& out, const io::Trajectory& est, bool kitti);
+// map.vdb, map.ply (the traversability classified cloud), traversability.png, figures/; returns
+// the occupied voxels (for the report and the evaluation).
+std::vector<map::OccupiedVoxel> write_map(const std::string& out, const map::VdbMap& vdb, const io::Trajectory& est,
+                                          const std::optional<io::Trajectory>& truth);
+// DIR/NAME.npy + NAME.png for every output layer of the window, and elevation_vs_merged.png.
+void write_grid_layers(const std::string& dir, const grid::GridMap& window);
+// DIR/ with the recorded layers on the world raster, the truth masks and evaluation.png (ON Fig. 7).
+void write_grid_truth(const std::string& dir, const eval::GridTruthResult& r);
+// Odometry + /tf + Path, the traversability classified cloud and the final grid as ROS 2 messages.
+void write_results_mcap(const std::string& path, const io::Trajectory& est, const map::VdbMap* vdb,
+                        const grid::SemanticGrid* grid);
+// classify: scores/NNNNNN.bin (float32) and labels/NNNNNN.bin (uint8 Label4) per point of the file.
+void write_frame_scores(const std::string& out, const Frame& f);
+// fuse: the scan at the image time with its classes, and the projection overlay.
+void write_frame_fusion(const std::string& out, const Frame& f, const fusion::CameraModel& camera,
+                        const SE3& T_camera_lidar, bool by_class, bool single);
+
+}  // namespace sylva::pipeline
