@@ -585,6 +585,635 @@ void icosphere(std::vector<Eigen::Vector3d>& v, std::vector<Eigen::Vector3i>& f,
   }
 }
 
+// ---------------------------------------------------------------------------
+// The generator's phases, in the order generate_world runs them. Each phase draws
+// from its own random stream (so one phase can change without reshuffling the
+// others); only the tree shapes share one stream, kTreeShape, from planning to building.
+
+int count_on_tile(double per_ha, double area_ha) { return int(std::lround(std::max(per_ha, 0.0) * area_ha)); }
+
+// The tile as the phases lay it out: later phases keep clear of the trails, the footpath
+// and the trees that earlier ones placed.
+struct Site {
+  explicit Site(const WorldConfig& c)
+      : cfg(c),
+        size(c.size_m),
+        half(size / 2),
+        area_ha(size * size / 1e4),
+        tw(std::max(c.trail_width_m, 0.0)),
+        lo(-half, -half),
+        near_trail(-half, size, 4.0, 12.0),
+        tree_grid(-half, size, 3.0) {}
+
+  const WorldConfig& cfg;
+  double size, half, area_ha;
+  double tw;                    // trail width
+  Eigen::Vector2d lo;           // the tile's south-west corner
+  std::vector<Polyline> lines;  // trail centre lines with arc length
+  SegmentIndex near_trail;      // distance to the trails, exact up to 12 m
+  Eigen::Vector2d path_a{1e9, 1e9}, path_b{1e9, 1e9};  // the person's footpath (far away without one)
+  std::vector<TreePlan> plans;
+  PointGrid tree_grid;  // indices into plans
+
+  bool inside(const Eigen::Vector2d& q, double m) const {
+    return std::abs(q.x()) <= half - m && std::abs(q.y()) <= half - m;
+  }
+  double footpath(const Eigen::Vector2d& q) const { return segment_distance(q, path_a, path_b); }
+  // Whether q keeps gap(r) from every planned trunk of base radius r.
+  template <class Gap>
+  bool clear_of_trees(const Eigen::Vector2d& q, const Gap& gap) const {
+    return tree_grid.for_near(q, gap(base_radius(cfg.dbh_max_m)), [&](int k) {
+      const TreePlan& t = plans[std::size_t(k)];
+      return (t.xy - q).norm() >= gap(base_radius(t.dbh));
+    });
+  }
+  // Room for a trunk of base radius r: on the tile, off the trails and the footpath, 1.5 m from other trunks.
+  bool tree_fits(const Eigen::Vector2d& q, double r) const {
+    if (!inside(q, 0.0)) return false;
+    if (near_trail.distance(q) < tw / 2 + 0.5 + r || footpath(q) < 1.0 + r) return false;
+    return clear_of_trees(q, [&](double rb) { return 1.5 + r + rb; });
+  }
+  void add_tree(const TreePlan& t) {
+    tree_grid.add(t.xy, int(plans.size()));
+    plans.push_back(t);
+  }
+};
+
+// --- Trails: the main one west -> east from (-size/2 + 20, 0); on tiles of 120 m and more
+// a crossing one south -> north.
+void lay_trails(World& w, Site& site) {
+  Rng rng(site.cfg.seed, kTrail);
+  const double half = site.half;
+  const double margin = std::min(15.0, 0.3 * half);  // 15 m, less on tiles under 100 m
+  const Eigen::Vector2d start(-half + std::min(20.0, 0.4 * half), 0.0);
+  w.trails.push_back(make_trail(rng, half, start, 0.0, 0, 150.0, margin));
+  if (site.size >= 120) {
+    const double xc = rng.uniform(-0.1, 0.3) * half;
+    w.trails.push_back(make_trail(rng, half, {xc, -half + 20}, kPi / 2, 1, 0.0, margin));
+  }
+  for (const auto& t : w.trails) site.lines.emplace_back(t);
+  for (const auto& t : w.trails) site.near_trail.add_polyline(t);
+}
+
+// --- Terrain.
+
+// Large-scale relief: random plane waves, 60-220 m wavelengths, amplitude proportional
+// to wavelength (every wave contributes a similar slope), plus a 25 m value-noise octave;
+// zero mean, scaled to peak at relief_amplitude_m.
+std::vector<double> large_relief(const Site& site, const Heightfield& hf) {
+  Rng rng(site.cfg.seed, kTerrain);
+  struct Wave {
+    Eigen::Vector2d k;
+    double amp, phase;
+  };
+  std::vector<Wave> waves;
+  for (int i = 0; i < 6; ++i) {
+    const double lambda = 60.0 * std::pow(220.0 / 60.0, rng.uniform()), dir = rng.uniform(0, 2 * kPi);
+    waves.push_back({Eigen::Vector2d(std::cos(dir), std::sin(dir)) * (2 * kPi / lambda),
+                     lambda * rng.uniform(0.5, 1.0), rng.uniform(0, 2 * kPi)});
+  }
+  ValueNoise mid(rng, -site.half - 30, site.size + 60, 25.0);
+  const std::size_t nv = std::size_t(hf.nx) * hf.ny;
+  std::vector<double> H(nv, 0.0);
+  for (int iy = 0; iy < hf.ny; ++iy)
+    for (int ix = 0; ix < hf.nx; ++ix) {
+      const Eigen::Vector2d q(site.lo.x() + ix * hf.cell, site.lo.y() + iy * hf.cell);
+      double h = 0;
+      for (const auto& wv : waves) h += wv.amp * std::sin(wv.k.dot(q) + wv.phase);
+      H[std::size_t(iy) * hf.nx + ix] = h + 10.0 * mid(q.x(), q.y());
+    }
+  double mean = 0, peak = 0;
+  for (double h : H) mean += h;
+  mean /= double(nv);
+  for (double& h : H) peak = std::max(peak, std::abs(h -= mean));
+  const double scale = peak > 0 ? site.cfg.relief_amplitude_m / peak : 0.0;
+  for (double& h : H) h *= scale;
+  return H;
+}
+
+// Trails cut into the relief, then the slope cap, which applies to the relief as cut
+// (scaling commutes with flattening, so the trails stay flat across).
+void cut_trails(std::vector<double>& H, std::vector<double>& on_trail, const Site& site, const Heightfield& hf) {
+  // The main trail last: it stays flat across at the junction, the crossing trail takes
+  // the main trail's grade there.
+  for (std::size_t k = site.lines.size(); k-- > 0;)
+    flatten_trail(H, on_trail, hf, site.lines[k], trail_field(hf, site.lines[k], site.tw / 2 + 6.0), site.tw);
+  const double g = max_slope(H, hf), gmax = std::tan(std::clamp(site.cfg.max_slope_deg, 0.0, 89.0) * kDeg);
+  if (g > gmax) {
+    const double s = gmax / g;
+    for (double& h : H) h *= s;
+  }
+}
+
+// Micro-relief on top: value noise correlated over ~1 m, scaled to the requested std,
+// damped to 30 % on the compacted trail surface.
+void add_micro_relief(Heightfield& hf, const std::vector<double>& H, const std::vector<double>& on_trail,
+                      const Site& site) {
+  Rng rng(site.cfg.seed, kMicro);
+  ValueNoise micro(rng, -site.half - 2, site.size + 4, 1.0);
+  const std::size_t nv = H.size();
+  std::vector<double> m(nv);
+  double s2 = 0;
+  for (int iy = 0; iy < hf.ny; ++iy)
+    for (int ix = 0; ix < hf.nx; ++ix) {
+      const double v = micro(site.lo.x() + ix * hf.cell, site.lo.y() + iy * hf.cell);
+      m[std::size_t(iy) * hf.nx + ix] = v;
+      s2 += v * v;
+    }
+  const double scale = s2 > 0 ? site.cfg.micro_relief_m / std::sqrt(s2 / double(nv)) : 0.0;
+  hf.z.resize(nv);
+  for (std::size_t k = 0; k < nv; ++k) hf.z[k] = float(H[k] + scale * m[k] * (1.0 - 0.7 * on_trail[k]));
+}
+
+// The bare earth: vertices every ~terrain_cell_m (adjusted to span the tile exactly).
+void shape_terrain(World& w, const Site& site) {
+  Heightfield& hf = w.terrain;
+  hf.cell = site.cfg.terrain_cell_m;
+  hf.nx = hf.ny = std::max(2, int(std::lround(site.size / hf.cell)) + 1);
+  hf.cell = site.size / (hf.nx - 1);
+  hf.origin = site.lo;
+  std::vector<double> H = large_relief(site, hf);
+  std::vector<double> on_trail(H.size(), 0.0);
+  cut_trails(H, on_trail, site, hf);
+  add_micro_relief(hf, H, on_trail, site);
+}
+
+// --- Walking person.
+
+// Body in its own frame (feet at z = 0, facing +x), ~1.75 m tall. Round caps add r at the ends.
+std::vector<Cone> person_body() {
+  std::vector<Cone> b;
+  const auto dyn = SemanticClass::Dynamic;
+  for (double side : {-1.0, 1.0}) {
+    add_cone(b, {0.0, 0.1 * side, 0.06}, {0.0, 0.1 * side, 0.48}, 0.055, 0.06, dyn);       // shin
+    add_cone(b, {0.0, 0.1 * side, 0.48}, {0.0, 0.1 * side, 0.9}, 0.065, 0.08, dyn);        // thigh
+    add_cone(b, {-0.04, 0.1 * side, 0.045}, {0.16, 0.1 * side, 0.045}, 0.045, 0.04, dyn);  // foot
+    add_cone(b, {0.0, 0.23 * side, 1.40}, {0.04, 0.25 * side, 1.10}, 0.05, 0.045, dyn);    // upper arm
+    add_cone(b, {0.04, 0.25 * side, 1.10}, {0.08, 0.25 * side, 0.84}, 0.045, 0.04, dyn);   // forearm
+  }
+  add_cone(b, {0.0, 0.0, 0.92}, {0.0, 0.0, 1.38}, 0.15, 0.18, dyn);     // torso
+  add_cone(b, {0.0, 0.0, 1.45}, {0.0, 0.0, 1.53}, 0.05, 0.05, dyn);     // neck
+  add_cone(b, {0.0, 0.0, 1.62}, {0.01, 0.0, 1.655}, 0.095, 0.09, dyn);  // head (caps make it round)
+  return b;
+}
+
+// Crosses trail 0 about 30 m from its start, on a 20 m footpath that trees and the rest keep clear of.
+void add_person(World& w, Site& site) {
+  const Polyline& l = site.lines[0];
+  const double s0 = std::min(30.0, 0.3 * l.length());
+  const Eigen::Vector2d c = l.at(s0), t = l.tangent(s0), n(-t.y(), t.x());
+  WalkingPerson p;
+  p.a = c + 10.0 * n;
+  p.b = c - 10.0 * n;
+  p.speed = 1.2;
+  site.path_a = p.a, site.path_b = p.b;
+  p.body = person_body();
+  w.people.push_back(std::move(p));
+}
+
+// --- Trees.
+
+// The shape of a tree of diameter dbh at q (allometry with seeded spread).
+TreePlan plan_tree(Rng& r, const Eigen::Vector2d& q, double dbh) {
+  TreePlan t;
+  t.xy = q;
+  t.dbh = dbh;
+  t.height = std::min(35.0, (1.3 + 40.0 * std::pow(dbh, 0.8)) * r.uniform(0.88, 1.12));
+  t.crown_base = t.height * r.uniform(0.3, 0.6);
+  t.lean = std::min(5.0, std::abs(r.normal()) * 2.0) * kDeg;
+  t.lean_az = r.uniform(0, 2 * kPi);
+  t.conifer = r.chance(0.6);
+  t.crown_radius = (t.conifer ? 0.6 + 6.0 * dbh : 0.8 + 9.0 * dbh) * r.uniform(0.8, 1.2);
+  t.clump_radius = std::clamp(0.2 + 0.12 * t.crown_radius, 0.25, 0.8);
+  t.branches = std::max(4, int(std::lround(((t.conifer ? 14.0 : 9.0) + 20.0 * dbh) * r.uniform(0.8, 1.2))));
+  return t;
+}
+
+// Skewed to small stems (many thin, few thick), as in a managed stand.
+double draw_dbh(Rng& rng, const WorldConfig& cfg) {
+  return cfg.dbh_min_m + (cfg.dbh_max_m - cfg.dbh_min_m) * std::pow(rng.uniform(), 2.0);
+}
+
+// Poisson-disc-like dart throwing, large trees first, off the trails.
+void plant_trees(Site& site, Rng& shape_rng) {
+  Rng rng(site.cfg.seed, kTreePlace);
+  const int n = count_on_tile(site.cfg.stems_per_ha, site.area_ha);
+  std::vector<double> dbh(std::size_t(std::max(n, 0)));
+  for (double& d : dbh) d = draw_dbh(rng, site.cfg);
+  std::stable_sort(dbh.begin(), dbh.end(), std::greater<double>());
+  for (double d : dbh)
+    for (int attempt = 0; attempt < 300; ++attempt) {
+      const Eigen::Vector2d q(rng.uniform(-site.half, site.half), rng.uniform(-site.half, site.half));
+      if (site.tree_fits(q, base_radius(d))) {
+        site.add_tree(plan_tree(shape_rng, q, d));
+        break;
+      }
+    }
+}
+
+// --- Overhanging branches: from trees at the trail edge, reaching over the trail
+// c .. c + 1.5 m above its surface, c = trail_clearance_m (the robot's height plus a margin
+// in the presets: the trail is cut for it, so the robot's path is free and "traversed =
+// traversable" holds). Class rule: below 1.0 m above the terrain `stem`, otherwise `canopy`.
+// A missing edge tree is added.
+struct Overhang {
+  int tree;
+  Eigen::Vector2d over;  // point over the trail the branch reaches
+  double z_over;         // world height of the branch there
+};
+
+std::vector<Overhang> plan_overhangs(Site& site, Rng& shape_rng, const Heightfield& hf) {
+  const WorldConfig& cfg = site.cfg;
+  const double tw = site.tw, clearance = std::max(cfg.trail_clearance_m, 0.0);
+  std::vector<Overhang> overhangs;
+  Rng rng(cfg.seed, kOverhang);
+  for (const Polyline& l : site.lines) {
+    const int n = int(std::lround(std::max(cfg.overhanging_branches_per_100m, 0.0) * l.length() / 100.0));
+    for (int i = 0; i < n; ++i) {
+      const double s = (i + rng.uniform(0.1, 0.9)) / n * l.length();
+      const Eigen::Vector2d c = l.at(s), t = l.tangent(s);
+      const double side = rng.chance(0.5) ? 1.0 : -1.0;
+      const Eigen::Vector2d nrm = Eigen::Vector2d(-t.y(), t.x()) * side;
+      const Eigen::Vector2d want = c + nrm * (tw / 2 + 1.5);
+      int best = -1;
+      double best_d = 4.0;
+      site.tree_grid.for_near(want, 4.0, [&](int k) {
+        const double d = (site.plans[std::size_t(k)].xy - want).norm();
+        if (d < best_d) best_d = d, best = k;
+        return true;
+      });
+      if (best < 0) {
+        const double d = draw_dbh(rng, cfg);
+        const Eigen::Vector2d q = c + nrm * (tw / 2 + 0.5 + base_radius(d) + rng.uniform(0.3, 1.5));
+        if (!site.tree_fits(q, base_radius(d))) continue;
+        best = int(site.plans.size());
+        site.add_tree(plan_tree(shape_rng, q, d));
+      }
+      const Eigen::Vector2d over = c - nrm * rng.uniform(-0.2, 0.45) * tw;
+      overhangs.push_back({best, over, hf.height(c.x(), c.y()) + rng.uniform(clearance, clearance + 1.5)});
+    }
+  }
+  return overhangs;
+}
+
+// One overhanging branch from tree t (frame g) to o.over, three cones and a few leaves.
+void add_overhanging_branch(World& w, const Site& site, Rng& rng, const TreePlan& t, const TreeGeometry& g,
+                            const Overhang& o) {
+  const double tw = site.tw, clearance = std::max(site.cfg.trail_clearance_m, 0.0);
+  auto ground = [&](double x, double y) { return w.terrain.height(x, y); };
+  // Starts a little higher on the trunk (it sags towards the tip); never below 0.8 m
+  // on its own tree, whose ground may be above the trail on a side slope.
+  const double zs =
+      std::max(std::min(o.z_over + rng.uniform(0.0, 0.4), g.base.z() + 0.5 * t.height), g.base.z() + 0.8);
+  const Eigen::Vector3d p0 = g.at(zs - g.base.z(), t.height);
+  Eigen::Vector3d p2(o.over.x(), o.over.y(), o.z_over);
+  Eigen::Vector3d p1 = 0.5 * (p0 + p2) + Eigen::Vector3d(0, 0, rng.uniform(-0.15, 0.25));
+  const double r0 = std::min(0.5 * trunk_radius(t, zs - g.base.z()), rng.uniform(0.02, 0.05));
+  auto cls = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    const Eigen::Vector3d m = 0.5 * (a + b);
+    return m.z() - ground(m.x(), m.y()) < 1.0 ? SemanticClass::Stem : SemanticClass::Canopy;
+  };
+  Eigen::Vector3d out = p2 - p1;
+  out.z() = 0;
+  Eigen::Vector3d tip = p2 + out.normalized() * rng.uniform(0.2, 0.8);  // level: stays at the branch's height
+  // Over the trail the branch keeps the clearance (the terrain beside a cut trail can be
+  // higher than its surface): lift the free end until it does.
+  for (int it = 0; it < 6; ++it) {
+    double clear = 1e9;
+    const std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 3> segs{{{p0, p1}, {p1, p2}, {p2, tip}}};
+    for (const auto& [a, b] : segs)
+      for (double f = 0; f <= 1.0; f += 0.1) {
+        const Eigen::Vector3d q = a + f * (b - a);
+        if (site.near_trail.distance(q.head<2>()) < tw / 2) clear = std::min(clear, q.z() - ground(q.x(), q.y()));
+      }
+    if (clear >= clearance) break;
+    const Eigen::Vector3d up(0, 0, clearance - clear + 0.02);
+    p1 += up, p2 += up, tip += up;
+  }
+  add_cone(w.cones, p0, p1, r0, 0.6 * r0, cls(p0, p1));
+  add_cone(w.cones, p1, p2, 0.6 * r0, 0.3 * r0, cls(p1, p2));
+  add_cone(w.cones, p2, tip, 0.3 * r0, 0.004, cls(p2, tip));
+  // A few leaves on the outer part, so it is seen and not only grazed.
+  for (int k = 0; k < 18; ++k) {
+    Eigen::Vector3d c =
+        p1 + rng.uniform(0.3, 1.0) * (tip - p1) + Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()) * 0.12;
+    c.z() = std::max(c.z(), ground(c.x(), c.y()) + clearance - 0.05);  // keep the clearance
+    add_disc(w.discs, c, rng.unit_vector(), rng.uniform(0.04, 0.1), SemanticClass::Canopy);
+  }
+}
+
+// --- Tree geometry: the woody parts and the overhanging branches now; returns the
+// foliage clumps, filled last when the primitive budget is known.
+std::vector<Clump> build_trees(World& w, const Site& site, Rng& shape_rng, const std::vector<Overhang>& overhangs) {
+  std::vector<Clump> clumps;
+  std::vector<TreeGeometry> frames;
+  const auto off_trail = [&](const Eigen::Vector2d& q) { return site.near_trail.distance(q) >= site.tw / 2 + 0.2; };
+  for (const auto& t : site.plans) {
+    frames.push_back(tree_frame(t, w.terrain, shape_rng));
+    build_tree(w, t, frames.back(), shape_rng, clumps, off_trail);
+    w.trees.push_back({frames.back().base, t.dbh, t.height, t.crown_base});
+  }
+  Rng rng(site.cfg.seed, kOverhang + 100);
+  for (const auto& o : overhangs)
+    add_overhanging_branch(w, site, rng, site.plans[std::size_t(o.tree)], frames[std::size_t(o.tree)], o);
+  return clumps;
+}
+
+// --- Shrubs: porous disc clusters on a few woody stems; at the trail edge they reach
+// at most ~0.3 m into the trail.
+
+// One shrub of height H and width W on the ground at base.
+void add_shrub(World& w, Rng& rng, const Eigen::Vector3d& base, double H, double W, double leaf_scale) {
+  const int stems = rng.integer(3, 6);
+  for (int s = 0; s < stems; ++s) {
+    const double az = rng.uniform(0, 2 * kPi), spread = rng.uniform(0.1, 0.3) * W;
+    const Eigen::Vector3d top =
+        base + Eigen::Vector3d(spread * std::cos(az), spread * std::sin(az), rng.uniform(0.5, 0.9) * H);
+    add_cone(w.cones, base - Eigen::Vector3d(0, 0, 0.05), top, rng.uniform(0.008, 0.015), 0.003, SemanticClass::Shrub);
+  }
+  const int nclumps = rng.integer(4, 8);
+  const int discs = std::max(3, int(std::lround(leaf_scale * (30 + 50 * W * H) / nclumps)));
+  for (int c = 0; c < nclumps; ++c) {
+    Eigen::Vector3d cc;
+    do cc = Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    while (cc.norm() > 1.0);
+    cc = base + Eigen::Vector3d(0.4 * W * cc.x(), 0.4 * W * cc.y(), 0.55 * H + 0.4 * H * cc.z());
+    for (int k = 0; k < discs; ++k) {
+      Eigen::Vector3d p = cc + Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()) * (0.18 * W);
+      p.z() = std::max(p.z(), base.z() + 0.08);
+      add_disc(w.discs, p, rng.unit_vector(), rng.uniform(0.04, 0.12), SemanticClass::Shrub);
+    }
+  }
+}
+
+void add_shrubs(World& w, const Site& site) {
+  Rng rng(site.cfg.seed, kShrub);
+  const int n = count_on_tile(site.cfg.shrubs_per_ha, site.area_ha);
+  // At most ~60k leaf discs per hectare (a shrub has ~117 on average).
+  const double leaf_scale = n > 0 ? std::min(1.0, 60000.0 * site.area_ha / (117.0 * n)) : 1.0;
+  const double half = site.half;
+  for (int i = 0; i < n; ++i)
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      const double H = rng.uniform(0.5, 2.0);
+      const double W = std::clamp(H * rng.uniform(0.7, 1.3), 0.5, 2.0);
+      const Eigen::Vector2d q(rng.uniform(-half, half), rng.uniform(-half, half));
+      if (site.near_trail.distance(q) < site.tw / 2 + 0.3 + 0.5 * W || site.footpath(q) < 0.8 + 0.5 * W) continue;
+      if (!site.clear_of_trees(q, [](double rb) { return rb + 0.3; })) continue;
+      add_shrub(w, rng, Eigen::Vector3d(q.x(), q.y(), w.terrain.height(q.x(), q.y())), H, W, leaf_scale);
+      break;
+    }
+}
+
+// --- Grass: tufts of thin bent blades (2 cones each) around a small vertical disc. Patches come from value noise
+// thresholded to cover `grass_cover` of the tile, boosted along the trail edges; a
+// thin strip also grows on the trail. Dense grass only near the trails (full density
+// within 15 m, falling to 35 % at 40 m, 10 % beyond): blades are the most numerous
+// primitive, and the platforms only see the ground near the trails. Budget ~45k
+// blades per hectare at grass_cover 0.35, proportional to the cover up to 1.6x
+// (the foliage budget shrinks to match).
+
+struct GrassCells {  // 1 m cells over the tile
+  int n = 0;         // per side
+  double side = 0;   // m
+  std::vector<float> density;  // relative tuft density per cell (1 = dense patch)
+  double total = 0;            // sum of density
+};
+
+GrassCells grass_cells(const World& w, const Site& site, const ValueNoise& patch, const ValueNoise& patch2) {
+  GrassCells g;
+  const int nc = g.n = std::max(1, int(std::floor(site.size)));
+  const double cs = g.side = site.size / nc;
+  const double tw = site.tw;
+  std::vector<float> mask(std::size_t(nc) * nc), dist(std::size_t(nc) * nc);
+  for (int j = 0; j < nc; ++j)
+    for (int i = 0; i < nc; ++i) {
+      const Eigen::Vector2d q(site.lo.x() + (i + 0.5) * cs, site.lo.y() + (j + 0.5) * cs);
+      double d = site.near_trail.distance(q);
+      if (d >= 12.0) d = w.trail_distance(q.x(), q.y());  // exact index only reaches 12 m
+      const double edge = 1.2 * std::exp(-std::pow((d - (tw / 2 + 0.6)) / 0.8, 2));
+      mask[std::size_t(j) * nc + i] = float(patch(q.x(), q.y()) + 0.5 * patch2(q.x(), q.y()) + edge);
+      dist[std::size_t(j) * nc + i] = float(d);
+    }
+  std::vector<float> sorted = mask;
+  const double cover = std::clamp(site.cfg.grass_cover, 0.0, 1.0);
+  float tau = std::numeric_limits<float>::infinity();
+  if (cover > 0) {
+    const std::size_t k = std::min(sorted.size() - 1, std::size_t((1.0 - cover) * double(sorted.size())));
+    std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(k), sorted.end());
+    tau = sorted[k];
+  }
+  g.density.assign(mask.size(), 0.f);
+  for (std::size_t k = 0; k < mask.size(); ++k) {
+    const double d = dist[k];
+    double rho = 0;
+    if (d < tw / 2 - 0.2) {
+      rho = cover > 0 ? (d < 0.35 ? 0.25 : 0.02) : 0.0;  // centre strip between the wheel tracks
+    } else if (mask[k] > tau) {
+      const double zone = d < 40.0 ? 1.0 - 0.65 * smoothstep(15.0, 40.0, d) : 0.1;
+      rho = std::clamp((mask[k] - tau) / 0.3, 0.5, 1.0) * zone;
+    }
+    g.density[k] = float(rho);
+    g.total += rho;
+  }
+  return g;
+}
+
+// One tuft of blade height th on the ground at base: the dense lower part as a small
+// vertical disc, 3-8 blades of two cones each.
+void add_grass_tuft(World& w, Rng& rng, const Eigen::Vector3d& base, double th) {
+  const double dz = rng.uniform(0.2, 0.35) * th, daz = rng.uniform(0, kPi);
+  add_disc(w.discs, base + Eigen::Vector3d(0, 0, 0.02 + dz), Eigen::Vector3d(std::cos(daz), std::sin(daz), 0.0),
+           std::min(0.06, dz), SemanticClass::Grass);
+  const int blades = rng.integer(3, 8);
+  for (int b = 0; b < blades; ++b) {
+    const double az = rng.uniform(0, 2 * kPi), tilt = rng.uniform(5, 25) * kDeg;
+    const double bend = tilt + rng.uniform(10, 35) * kDeg, len = th * rng.uniform(0.6, 1.0);
+    const Eigen::Vector3d h(std::cos(az), std::sin(az), 0);
+    const Eigen::Vector3d p0 = base + rng.uniform(0.0, 0.05) * h;
+    const Eigen::Vector3d p1 = p0 + 0.55 * len * (std::sin(tilt) * h + std::cos(tilt) * Eigen::Vector3d::UnitZ());
+    const Eigen::Vector3d p2 = p1 + 0.45 * len * (std::sin(bend) * h + std::cos(bend) * Eigen::Vector3d::UnitZ());
+    const double r = rng.uniform(0.003, 0.005);
+    add_cone(w.cones, p0, p1, r, 0.7 * r, SemanticClass::Grass);
+    add_cone(w.cones, p1, p2, 0.7 * r, 0.3 * r, SemanticClass::Grass);
+  }
+}
+
+void add_grass(World& w, const Site& site) {
+  Rng rng(site.cfg.seed, kGrass);
+  const double half = site.half, size = site.size;
+  ValueNoise patch(rng, -half - 10, size + 20, 7.0), patch2(rng, -half - 10, size + 20, 2.5);
+  ValueNoise tall(rng, -half - 10, size + 20, 10.0);
+  const GrassCells cells = grass_cells(w, site, patch, patch2);
+  const int nc = cells.n;
+  const double cs = cells.side;
+  const double cover = std::clamp(site.cfg.grass_cover, 0.0, 1.0);
+  const double blades_per_tuft = 5.5;
+  const double max_tufts_per_m2 = 6.0;
+  const double blade_budget = 45000.0 * site.area_ha * std::min(cover / 0.35, 1.6);
+  const double tufts_per_m2 =
+      cells.total > 0 ? std::min(max_tufts_per_m2, blade_budget / (blades_per_tuft * cells.total * cs * cs)) : 0.0;
+  for (int j = 0; j < nc; ++j)
+    for (int i = 0; i < nc; ++i) {
+      const std::size_t k = std::size_t(j) * nc + i;
+      if (cells.density[k] <= 0) continue;
+      const int tufts = rng.poisson(cells.density[k] * tufts_per_m2 * cs * cs);
+      for (int t = 0; t < tufts; ++t) {
+        const Eigen::Vector2d q(site.lo.x() + (i + rng.uniform()) * cs, site.lo.y() + (j + rng.uniform()) * cs);
+        const bool on = site.near_trail.distance(q) < site.tw / 2 - 0.2;
+        const double th = on ? rng.uniform(0.08, 0.25)
+                             : std::clamp(0.5 + 0.15 * tall(q.x(), q.y()) + 0.08 * rng.normal(), 0.2, 0.8);
+        add_grass_tuft(w, rng, Eigen::Vector3d(q.x(), q.y(), w.terrain.height(q.x(), q.y()) - 0.02), th);
+      }
+    }
+}
+
+// --- Rocks: perturbed, flattened icospheres 0.2-1.2 m, sunk 20-50 % into the ground, off the trail.
+
+struct RockTemplate {  // the unit icosphere and each vertex's neighbours
+  std::vector<Eigen::Vector3d> unit;
+  std::vector<Eigen::Vector3i> faces;
+  std::vector<std::vector<int>> nbr;
+};
+
+RockTemplate rock_template() {
+  RockTemplate t;
+  icosphere(t.unit, t.faces, 2);
+  t.nbr.resize(t.unit.size());
+  for (const auto& f : t.faces)
+    for (int e = 0; e < 3; ++e) t.nbr[std::size_t(f[e])].push_back(f[(e + 1) % 3]);
+  return t;
+}
+
+// A rock with semi-axes a, b, c at q: smooth random bumps (per-vertex noise averaged over
+// neighbours twice), a random yaw, sunk 20-50 % into the ground at ground_z.
+Mesh rock_mesh(Rng& rng, const RockTemplate& ico, const Eigen::Vector2d& q, double a, double b, double c,
+               double ground_z) {
+  std::vector<double> bump(ico.unit.size());
+  for (double& v : bump) v = rng.uniform(-1, 1);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<double> nb(bump.size());
+    for (std::size_t v = 0; v < bump.size(); ++v) {
+      double s = bump[v];
+      for (int u : ico.nbr[v]) s += bump[std::size_t(u)];
+      nb[v] = s / double(ico.nbr[v].size() + 1);
+    }
+    bump = std::move(nb);
+  }
+  const double yaw = rng.uniform(0, 2 * kPi), sink = rng.uniform(0.2, 0.5);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d centre(q.x(), q.y(), ground_z + c * (1.0 - 2.0 * sink));
+  Mesh m;
+  m.label = id(SemanticClass::Rock);
+  for (std::size_t v = 0; v < ico.unit.size(); ++v) {
+    const Eigen::Vector3d p = ico.unit[v].cwiseProduct(Eigen::Vector3d(a, b, c)) * (1.0 + 0.35 * bump[v]);
+    m.vertices.push_back(f3(centre + R * p));
+  }
+  m.triangles = ico.faces;
+  return m;
+}
+
+void add_rocks(World& w, const Site& site) {
+  Rng rng(site.cfg.seed, kRock);
+  const RockTemplate ico = rock_template();
+  const int n = count_on_tile(site.cfg.rocks_per_ha, site.area_ha);
+  const double half = site.half;
+  for (int i = 0; i < n; ++i)
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      const double D = 0.2 + 1.0 * std::pow(rng.uniform(), 1.5);
+      const double a = D / 2, b = a * rng.uniform(0.6, 1.0), c = a * rng.uniform(0.4, 0.8);
+      const Eigen::Vector2d q(rng.uniform(-half, half), rng.uniform(-half, half));
+      if (site.near_trail.distance(q) < site.tw / 2 + 0.3 + a || site.footpath(q) < 0.8 + a) continue;
+      if (!site.clear_of_trees(q, [&](double rb) { return rb + a + 0.1; })) continue;
+      w.meshes.push_back(rock_mesh(rng, ico, q, a, b, c, w.terrain.height(q.x(), q.y())));
+      break;
+    }
+}
+
+// Small stones (spheres, 4-12 cm, half sunk), three for each rock, off the trail.
+void add_stones(World& w, const Site& site) {
+  Rng srng(site.cfg.seed, kStone);
+  const int n = 3 * count_on_tile(site.cfg.rocks_per_ha, site.area_ha);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector2d q(srng.uniform(-site.half, site.half), srng.uniform(-site.half, site.half));
+    const double r = srng.uniform(0.04, 0.12);
+    if (site.near_trail.distance(q) < site.tw / 2 + 0.2) continue;
+    Sphere s;
+    s.center = f3(Eigen::Vector3d(q.x(), q.y(), w.terrain.height(q.x(), q.y()) - 0.3 * r));
+    s.radius = float(r);
+    s.label = id(SemanticClass::Rock);
+    w.spheres.push_back(s);
+  }
+}
+
+// --- Deadwood: fallen logs, horizontal tapered cones 2-10 m resting on (partly in) the terrain.
+
+// A log of radius r along the joints pts (~1 m apart) on the ground, raised where the
+// ground between two joints bulges above their chord; the centre line embed (50-90 %)
+// of a radius above that (the log is partly sunk, never buried), tapering by a quarter.
+void lay_log(World& w, const std::vector<Eigen::Vector2d>& pts, double r, double embed) {
+  auto ground = [&](double x, double y) { return w.terrain.height(x, y); };
+  const int segs = int(pts.size()) - 1;
+  std::vector<double> g0(pts.size()), rest(pts.size());
+  for (std::size_t k = 0; k < pts.size(); ++k) rest[k] = g0[k] = ground(pts[k].x(), pts[k].y());
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+    double bulge = 0;
+    for (double f : {0.25, 0.5, 0.75}) {
+      const Eigen::Vector2d q = pts[k] + f * (pts[k + 1] - pts[k]);
+      bulge = std::max(bulge, ground(q.x(), q.y()) - ((1 - f) * g0[k] + f * g0[k + 1]));
+    }
+    rest[k] = std::max(rest[k], g0[k] + bulge);
+    rest[k + 1] = std::max(rest[k + 1], g0[k + 1] + bulge);
+  }
+  for (int k = 0; k < segs; ++k) {
+    const double ra = r * (1.0 - 0.25 * k / segs), rb = r * (1.0 - 0.25 * (k + 1) / segs);
+    const Eigen::Vector3d a(pts[k].x(), pts[k].y(), rest[std::size_t(k)] + embed * ra);
+    const Eigen::Vector3d b(pts[k + 1].x(), pts[k + 1].y(), rest[std::size_t(k) + 1] + embed * rb);
+    add_cone(w.cones, a, b, ra, rb, SemanticClass::Deadwood);
+  }
+}
+
+void add_deadwood(World& w, const Site& site) {
+  Rng rng(site.cfg.seed, kDeadwood);
+  const int n = count_on_tile(site.cfg.deadwood_per_ha, site.area_ha);
+  const double half = site.half;
+  for (int i = 0; i < n; ++i)
+    for (int attempt = 0; attempt < 50; ++attempt) {
+      const double len = 2.0 + 8.0 * std::pow(rng.uniform(), 1.5);
+      const double r = std::min(0.08 + 0.22 * std::pow(rng.uniform(), 1.5), 0.03 * len + 0.08);
+      const double az = rng.uniform(0, 2 * kPi);
+      const Eigen::Vector2d c(rng.uniform(-half, half), rng.uniform(-half, half)), dir(std::cos(az), std::sin(az));
+      const int segs = std::max(1, int(std::ceil(len / 1.0)));
+      std::vector<Eigen::Vector2d> pts;
+      bool ok = true;
+      for (int k = 0; k <= segs && ok; ++k) {
+        const Eigen::Vector2d q = c + dir * (len * (double(k) / segs - 0.5));
+        ok = site.inside(q, 0.0) && site.near_trail.distance(q) >= site.tw / 2 + 0.3 + r &&
+             site.footpath(q) >= 0.8 + r && site.clear_of_trees(q, [&](double rb) { return rb + r + 0.1; });
+        pts.push_back(q);
+      }
+      if (!ok) continue;
+      lay_log(w, pts, r, rng.uniform(0.5, 0.9));
+      break;
+    }
+}
+
+// --- Tree foliage with what is left of the primitive budget: ~575k primitives per
+// hectare in all (2.3 M on the default 4 ha tile; the Embree build stays ~1 s),
+// foliage between 100k and 300k discs per hectare. Dense stands get sparser crowns.
+void add_foliage(World& w, const Site& site, const std::vector<Clump>& clumps) {
+  const Heightfield& hf = w.terrain;
+  const double area_ha = site.area_ha;
+  std::size_t others = w.cones.size() + w.discs.size() + w.spheres.size() + 2 * std::size_t(hf.nx - 1) * (hf.ny - 1);
+  for (const auto& m : w.meshes) others += m.triangles.size();
+  const double budget = std::clamp(575000.0 * area_ha - double(others), 100000.0 * area_ha, 300000.0 * area_ha);
+  double wanted = 0;
+  for (const auto& c : clumps) wanted += discs_wanted(c);
+  const double scale = wanted > budget ? budget / wanted : 1.0;
+  Rng rng(site.cfg.seed, kLeaves);
+  for (const auto& c : clumps)
+    leaf_clump(w, rng, c.centre, c.radius, std::max(3, int(std::lround(discs_wanted(c) * scale))), c.conifer);
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------
@@ -599,512 +1228,20 @@ World generate_world(const WorldConfig& cfg) {
 
   World w;
   w.config = cfg;
-  const double size = cfg.size_m, half = size / 2, area_ha = size * size / 1e4;
-  const double tw = std::max(cfg.trail_width_m, 0.0);
-  const Eigen::Vector2d lo(-half, -half);
-
-  // --- Trails: the main one west -> east from (-size/2 + 20, 0); a crossing one south -> north.
-  {
-    Rng rng(cfg.seed, kTrail);
-    const double margin = std::min(15.0, 0.3 * half);  // 15 m, less on tiles under 100 m
-    const Eigen::Vector2d start(-half + std::min(20.0, 0.4 * half), 0.0);
-    w.trails.push_back(make_trail(rng, half, start, 0.0, 0, 150.0, margin));
-    if (size >= 120) {
-      const double xc = rng.uniform(-0.1, 0.3) * half;
-      w.trails.push_back(make_trail(rng, half, {xc, -half + 20}, kPi / 2, 1, 0.0, margin));
-    }
-  }
-  std::vector<Polyline> lines;
-  for (const auto& t : w.trails) lines.emplace_back(t);
-  SegmentIndex near_trail(-half, size, 4.0, 12.0);
-  for (const auto& t : w.trails) near_trail.add_polyline(t);
-
-  // --- Terrain.
-  Heightfield& hf = w.terrain;
-  hf.cell = cfg.terrain_cell_m;
-  hf.nx = hf.ny = std::max(2, int(std::lround(size / hf.cell)) + 1);
-  hf.cell = size / (hf.nx - 1);
-  hf.origin = lo;
-  const std::size_t nv = std::size_t(hf.nx) * hf.ny;
-  std::vector<double> H(nv, 0.0), on_trail(nv, 0.0);
-  {
-    // Large-scale relief: random plane waves, 60-220 m wavelengths, amplitude proportional
-    // to wavelength (every wave contributes a similar slope), plus a 25 m value-noise octave.
-    Rng rng(cfg.seed, kTerrain);
-    struct Wave {
-      Eigen::Vector2d k;
-      double amp, phase;
-    };
-    std::vector<Wave> waves;
-    for (int i = 0; i < 6; ++i) {
-      const double lambda = 60.0 * std::pow(220.0 / 60.0, rng.uniform()), dir = rng.uniform(0, 2 * kPi);
-      waves.push_back({Eigen::Vector2d(std::cos(dir), std::sin(dir)) * (2 * kPi / lambda),
-                       lambda * rng.uniform(0.5, 1.0), rng.uniform(0, 2 * kPi)});
-    }
-    ValueNoise mid(rng, -half - 30, size + 60, 25.0);
-    for (int iy = 0; iy < hf.ny; ++iy)
-      for (int ix = 0; ix < hf.nx; ++ix) {
-        const Eigen::Vector2d q(lo.x() + ix * hf.cell, lo.y() + iy * hf.cell);
-        double h = 0;
-        for (const auto& wv : waves) h += wv.amp * std::sin(wv.k.dot(q) + wv.phase);
-        H[std::size_t(iy) * hf.nx + ix] = h + 10.0 * mid(q.x(), q.y());
-      }
-    double mean = 0, peak = 0;
-    for (double h : H) mean += h;
-    mean /= double(nv);
-    for (double& h : H) peak = std::max(peak, std::abs(h -= mean));
-    const double scale = peak > 0 ? cfg.relief_amplitude_m / peak : 0.0;
-    for (double& h : H) h *= scale;
-    // The main trail last: it stays flat across at the junction, the crossing trail
-    // takes the main trail's grade there.
-    for (std::size_t k = lines.size(); k-- > 0;)
-      flatten_trail(H, on_trail, hf, lines[k], trail_field(hf, lines[k], tw / 2 + 6.0), tw);
-    // The cap applies to the relief as cut, trails included (scaling commutes with flattening).
-    const double g = max_slope(H, hf), gmax = std::tan(std::clamp(cfg.max_slope_deg, 0.0, 89.0) * kDeg);
-    if (g > gmax) {
-      const double s = gmax / g;
-      for (double& h : H) h *= s;
-    }
-  }
-  {
-    // Micro-relief: value noise correlated over ~1 m, scaled to the requested std,
-    // damped to 30 % on the compacted trail surface.
-    Rng rng(cfg.seed, kMicro);
-    ValueNoise micro(rng, -half - 2, size + 4, 1.0);
-    std::vector<double> m(nv);
-    double s2 = 0;
-    for (int iy = 0; iy < hf.ny; ++iy)
-      for (int ix = 0; ix < hf.nx; ++ix) {
-        const double v = micro(lo.x() + ix * hf.cell, lo.y() + iy * hf.cell);
-        m[std::size_t(iy) * hf.nx + ix] = v;
-        s2 += v * v;
-      }
-    const double scale = s2 > 0 ? cfg.micro_relief_m / std::sqrt(s2 / double(nv)) : 0.0;
-    hf.z.resize(nv);
-    for (std::size_t k = 0; k < nv; ++k) hf.z[k] = float(H[k] + scale * m[k] * (1.0 - 0.7 * on_trail[k]));
-  }
-  auto ground = [&](double x, double y) { return hf.height(x, y); };
-  auto inside = [&](const Eigen::Vector2d& q, double m) {
-    return std::abs(q.x()) <= half - m && std::abs(q.y()) <= half - m;
-  };
-
-  // --- Walking person: crosses trail 0 about 30 m from its start, on a 20 m footpath.
-  Eigen::Vector2d path_a(1e9, 1e9), path_b(1e9, 1e9);
-  if (cfg.walking_person) {
-    const Polyline& l = lines[0];
-    const double s0 = std::min(30.0, 0.3 * l.length());
-    const Eigen::Vector2d c = l.at(s0), t = l.tangent(s0), n(-t.y(), t.x());
-    WalkingPerson p;
-    p.a = c + 10.0 * n;
-    p.b = c - 10.0 * n;
-    p.speed = 1.2;
-    path_a = p.a, path_b = p.b;
-    // Body in its own frame (feet at z = 0, facing +x), ~1.75 m tall. Round caps add r at the ends.
-    auto& b = p.body;
-    const auto dyn = SemanticClass::Dynamic;
-    for (double side : {-1.0, 1.0}) {
-      add_cone(b, {0.0, 0.1 * side, 0.06}, {0.0, 0.1 * side, 0.48}, 0.055, 0.06, dyn);       // shin
-      add_cone(b, {0.0, 0.1 * side, 0.48}, {0.0, 0.1 * side, 0.9}, 0.065, 0.08, dyn);        // thigh
-      add_cone(b, {-0.04, 0.1 * side, 0.045}, {0.16, 0.1 * side, 0.045}, 0.045, 0.04, dyn);  // foot
-      add_cone(b, {0.0, 0.23 * side, 1.40}, {0.04, 0.25 * side, 1.10}, 0.05, 0.045, dyn);    // upper arm
-      add_cone(b, {0.04, 0.25 * side, 1.10}, {0.08, 0.25 * side, 0.84}, 0.045, 0.04, dyn);   // forearm
-    }
-    add_cone(b, {0.0, 0.0, 0.92}, {0.0, 0.0, 1.38}, 0.15, 0.18, dyn);     // torso
-    add_cone(b, {0.0, 0.0, 1.45}, {0.0, 0.0, 1.53}, 0.05, 0.05, dyn);     // neck
-    add_cone(b, {0.0, 0.0, 1.62}, {0.01, 0.0, 1.655}, 0.095, 0.09, dyn);  // head (caps make it round)
-    w.people.push_back(std::move(p));
-  }
-  auto footpath = [&](const Eigen::Vector2d& q) { return segment_distance(q, path_a, path_b); };
-
-  // --- Trees: Poisson-disc-like dart throwing, large trees first, off the trails.
-  std::vector<TreePlan> plans;
-  PointGrid tree_grid(-half, size, 3.0);
-  auto tree_fits = [&](const Eigen::Vector2d& q, double r) {
-    if (!inside(q, 0.0)) return false;
-    if (near_trail.distance(q) < tw / 2 + 0.5 + r || footpath(q) < 1.0 + r) return false;
-    return tree_grid.for_near(q, 1.5 + r + base_radius(cfg.dbh_max_m), [&](int k) {
-      return (plans[std::size_t(k)].xy - q).norm() >= 1.5 + r + base_radius(plans[std::size_t(k)].dbh);
-    });
-  };
+  Site site(cfg);
+  lay_trails(w, site);
+  shape_terrain(w, site);
+  if (cfg.walking_person) add_person(w, site);
   Rng shape_rng(cfg.seed, kTreeShape);
-  auto plan_tree = [&](const Eigen::Vector2d& q, double dbh) {
-    Rng& r = shape_rng;
-    TreePlan t;
-    t.xy = q;
-    t.dbh = dbh;
-    t.height = std::min(35.0, (1.3 + 40.0 * std::pow(dbh, 0.8)) * r.uniform(0.88, 1.12));
-    t.crown_base = t.height * r.uniform(0.3, 0.6);
-    t.lean = std::min(5.0, std::abs(r.normal()) * 2.0) * kDeg;
-    t.lean_az = r.uniform(0, 2 * kPi);
-    t.conifer = r.chance(0.6);
-    t.crown_radius = (t.conifer ? 0.6 + 6.0 * dbh : 0.8 + 9.0 * dbh) * r.uniform(0.8, 1.2);
-    t.clump_radius = std::clamp(0.2 + 0.12 * t.crown_radius, 0.25, 0.8);
-    t.branches = std::max(4, int(std::lround(((t.conifer ? 14.0 : 9.0) + 20.0 * dbh) * r.uniform(0.8, 1.2))));
-    tree_grid.add(q, int(plans.size()));
-    plans.push_back(t);
-  };
-  {
-    Rng rng(cfg.seed, kTreePlace);
-    const int n = int(std::lround(std::max(cfg.stems_per_ha, 0.0) * area_ha));
-    std::vector<double> dbh(std::size_t(std::max(n, 0)));
-    // Skewed to small stems (many thin, few thick), as in a managed stand.
-    for (double& d : dbh) d = cfg.dbh_min_m + (cfg.dbh_max_m - cfg.dbh_min_m) * std::pow(rng.uniform(), 2.0);
-    std::stable_sort(dbh.begin(), dbh.end(), std::greater<double>());
-    for (double d : dbh)
-      for (int attempt = 0; attempt < 300; ++attempt) {
-        const Eigen::Vector2d q(rng.uniform(-half, half), rng.uniform(-half, half));
-        if (tree_fits(q, base_radius(d))) {
-          plan_tree(q, d);
-          break;
-        }
-      }
-  }
-
-  // --- Overhanging branches: from trees at the trail edge, reaching over the trail
-  // c .. c + 1.5 m above its surface, c = trail_clearance_m (the robot's height plus a margin
-  // in the presets: the trail is cut for it, so the robot's path is free and "traversed =
-  // traversable" holds). Class rule: below 1.0 m above the terrain `stem`, otherwise `canopy`.
-  // A missing edge tree is added.
-  struct Overhang {
-    int tree;
-    Eigen::Vector2d over;  // point over the trail the branch reaches
-    double z_over;         // world height of the branch there
-  };
-  std::vector<Overhang> overhangs;
-  const double clearance = std::max(cfg.trail_clearance_m, 0.0);
-  {
-    Rng rng(cfg.seed, kOverhang);
-    for (const Polyline& l : lines) {
-      const int n = int(std::lround(std::max(cfg.overhanging_branches_per_100m, 0.0) * l.length() / 100.0));
-      for (int i = 0; i < n; ++i) {
-        const double s = (i + rng.uniform(0.1, 0.9)) / n * l.length();
-        const Eigen::Vector2d c = l.at(s), t = l.tangent(s);
-        const double side = rng.chance(0.5) ? 1.0 : -1.0;
-        const Eigen::Vector2d nrm = Eigen::Vector2d(-t.y(), t.x()) * side;
-        const Eigen::Vector2d want = c + nrm * (tw / 2 + 1.5);
-        int best = -1;
-        double best_d = 4.0;
-        tree_grid.for_near(want, 4.0, [&](int k) {
-          const double d = (plans[std::size_t(k)].xy - want).norm();
-          if (d < best_d) best_d = d, best = k;
-          return true;
-        });
-        if (best < 0) {
-          const double d = cfg.dbh_min_m + (cfg.dbh_max_m - cfg.dbh_min_m) * std::pow(rng.uniform(), 2.0);
-          const Eigen::Vector2d q = c + nrm * (tw / 2 + 0.5 + base_radius(d) + rng.uniform(0.3, 1.5));
-          if (!tree_fits(q, base_radius(d))) continue;
-          best = int(plans.size());
-          plan_tree(q, d);
-        }
-        const Eigen::Vector2d over = c - nrm * rng.uniform(-0.2, 0.45) * tw;
-        overhangs.push_back({best, over, ground(c.x(), c.y()) + rng.uniform(clearance, clearance + 1.5)});
-      }
-    }
-  }
-
-  // --- Tree geometry (woody parts now, foliage last).
-  std::vector<Clump> clumps;
-  {
-    std::vector<TreeGeometry> frames;
-    for (const auto& t : plans) {
-      frames.push_back(tree_frame(t, hf, shape_rng));
-      build_tree(w, t, frames.back(), shape_rng, clumps,
-                 [&](const Eigen::Vector2d& q) { return near_trail.distance(q) >= tw / 2 + 0.2; });
-      w.trees.push_back({frames.back().base, t.dbh, t.height, t.crown_base});
-    }
-    Rng rng(cfg.seed, kOverhang + 100);
-    for (const auto& o : overhangs) {
-      const TreePlan& t = plans[std::size_t(o.tree)];
-      const TreeGeometry& g = frames[std::size_t(o.tree)];
-      // Starts a little higher on the trunk (it sags towards the tip); never below 0.8 m
-      // on its own tree, whose ground may be above the trail on a side slope.
-      const double zs =
-          std::max(std::min(o.z_over + rng.uniform(0.0, 0.4), g.base.z() + 0.5 * t.height), g.base.z() + 0.8);
-      const Eigen::Vector3d p0 = g.at(zs - g.base.z(), t.height);
-      Eigen::Vector3d p2(o.over.x(), o.over.y(), o.z_over);
-      Eigen::Vector3d p1 = 0.5 * (p0 + p2) + Eigen::Vector3d(0, 0, rng.uniform(-0.15, 0.25));
-      const double r0 = std::min(0.5 * trunk_radius(t, zs - g.base.z()), rng.uniform(0.02, 0.05));
-      auto cls = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-        const Eigen::Vector3d m = 0.5 * (a + b);
-        return m.z() - ground(m.x(), m.y()) < 1.0 ? SemanticClass::Stem : SemanticClass::Canopy;
-      };
-      Eigen::Vector3d out = p2 - p1;
-      out.z() = 0;
-      Eigen::Vector3d tip = p2 + out.normalized() * rng.uniform(0.2, 0.8);  // level: stays at the branch's height
-      // Over the trail the branch keeps the clearance (the terrain beside a cut trail can be
-      // higher than its surface): lift the free end until it does.
-      for (int it = 0; it < 6; ++it) {
-        double clear = 1e9;
-        const std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 3> segs{{{p0, p1}, {p1, p2}, {p2, tip}}};
-        for (const auto& [a, b] : segs)
-          for (double f = 0; f <= 1.0; f += 0.1) {
-            const Eigen::Vector3d q = a + f * (b - a);
-            if (near_trail.distance(q.head<2>()) < tw / 2) clear = std::min(clear, q.z() - ground(q.x(), q.y()));
-          }
-        if (clear >= clearance) break;
-        const Eigen::Vector3d up(0, 0, clearance - clear + 0.02);
-        p1 += up, p2 += up, tip += up;
-      }
-      add_cone(w.cones, p0, p1, r0, 0.6 * r0, cls(p0, p1));
-      add_cone(w.cones, p1, p2, 0.6 * r0, 0.3 * r0, cls(p1, p2));
-      add_cone(w.cones, p2, tip, 0.3 * r0, 0.004, cls(p2, tip));
-      // A few leaves on the outer part, so it is seen and not only grazed.
-      for (int k = 0; k < 18; ++k) {
-        Eigen::Vector3d c =
-            p1 + rng.uniform(0.3, 1.0) * (tip - p1) + Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()) * 0.12;
-        c.z() = std::max(c.z(), ground(c.x(), c.y()) + clearance - 0.05);  // keep the clearance
-        add_disc(w.discs, c, rng.unit_vector(), rng.uniform(0.04, 0.1), SemanticClass::Canopy);
-      }
-    }
-  }
-
-  // --- Shrubs: porous disc clusters on a few woody stems; at the trail edge they reach
-  // at most ~0.3 m into the trail.
-  {
-    Rng rng(cfg.seed, kShrub);
-    const int n = int(std::lround(std::max(cfg.shrubs_per_ha, 0.0) * area_ha));
-    // At most ~60k leaf discs per hectare (a shrub has ~117 on average).
-    const double leaf_scale = n > 0 ? std::min(1.0, 60000.0 * area_ha / (117.0 * n)) : 1.0;
-    for (int i = 0; i < n; ++i)
-      for (int attempt = 0; attempt < 50; ++attempt) {
-        const double H = rng.uniform(0.5, 2.0);
-        const double W = std::clamp(H * rng.uniform(0.7, 1.3), 0.5, 2.0);
-        const Eigen::Vector2d q(rng.uniform(-half, half), rng.uniform(-half, half));
-        if (near_trail.distance(q) < tw / 2 + 0.3 + 0.5 * W || footpath(q) < 0.8 + 0.5 * W) continue;
-        bool clear = tree_grid.for_near(q, base_radius(cfg.dbh_max_m) + 0.3, [&](int k) {
-          return (plans[std::size_t(k)].xy - q).norm() >= base_radius(plans[std::size_t(k)].dbh) + 0.3;
-        });
-        if (!clear) continue;
-        const Eigen::Vector3d base(q.x(), q.y(), ground(q.x(), q.y()));
-        const int stems = rng.integer(3, 6);
-        for (int s = 0; s < stems; ++s) {
-          const double az = rng.uniform(0, 2 * kPi), spread = rng.uniform(0.1, 0.3) * W;
-          const Eigen::Vector3d top =
-              base + Eigen::Vector3d(spread * std::cos(az), spread * std::sin(az), rng.uniform(0.5, 0.9) * H);
-          add_cone(w.cones, base - Eigen::Vector3d(0, 0, 0.05), top, rng.uniform(0.008, 0.015), 0.003,
-                   SemanticClass::Shrub);
-        }
-        const int nclumps = rng.integer(4, 8);
-        const int discs = std::max(3, int(std::lround(leaf_scale * (30 + 50 * W * H) / nclumps)));
-        for (int c = 0; c < nclumps; ++c) {
-          Eigen::Vector3d cc;
-          do cc = Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-          while (cc.norm() > 1.0);
-          cc = base + Eigen::Vector3d(0.4 * W * cc.x(), 0.4 * W * cc.y(), 0.55 * H + 0.4 * H * cc.z());
-          for (int k = 0; k < discs; ++k) {
-            Eigen::Vector3d p = cc + Eigen::Vector3d(rng.normal(), rng.normal(), rng.normal()) * (0.18 * W);
-            p.z() = std::max(p.z(), base.z() + 0.08);
-            add_disc(w.discs, p, rng.unit_vector(), rng.uniform(0.04, 0.12), SemanticClass::Shrub);
-          }
-        }
-        break;
-      }
-  }
-
-  // --- Grass: tufts of thin bent blades (2 cones each) around a small vertical disc. Patches come from value noise
-  // thresholded to cover `grass_cover` of the tile, boosted along the trail edges; a
-  // thin strip also grows on the trail. Dense grass only near the trails (full density
-  // within 15 m, falling to 35 % at 40 m, 10 % beyond): blades are the most numerous
-  // primitive, and the platforms only see the ground near the trails. Budget ~45k
-  // blades per hectare at grass_cover 0.35, proportional to the cover up to 1.6x
-  // (the foliage budget shrinks to match).
-  {
-    Rng rng(cfg.seed, kGrass);
-    ValueNoise patch(rng, -half - 10, size + 20, 7.0), patch2(rng, -half - 10, size + 20, 2.5);
-    ValueNoise tall(rng, -half - 10, size + 20, 10.0);
-    const int nc = std::max(1, int(std::floor(size)));  // 1 m cells
-    const double cs = size / nc;
-    std::vector<float> mask(std::size_t(nc) * nc), dist(std::size_t(nc) * nc);
-    for (int j = 0; j < nc; ++j)
-      for (int i = 0; i < nc; ++i) {
-        const Eigen::Vector2d q(lo.x() + (i + 0.5) * cs, lo.y() + (j + 0.5) * cs);
-        double d = near_trail.distance(q);
-        if (d >= 12.0) d = w.trail_distance(q.x(), q.y());  // exact index only reaches 12 m
-        const double edge = 1.2 * std::exp(-std::pow((d - (tw / 2 + 0.6)) / 0.8, 2));
-        mask[std::size_t(j) * nc + i] = float(patch(q.x(), q.y()) + 0.5 * patch2(q.x(), q.y()) + edge);
-        dist[std::size_t(j) * nc + i] = float(d);
-      }
-    std::vector<float> sorted = mask;
-    const double cover = std::clamp(cfg.grass_cover, 0.0, 1.0);
-    float tau = std::numeric_limits<float>::infinity();
-    if (cover > 0) {
-      const std::size_t k = std::min(sorted.size() - 1, std::size_t((1.0 - cover) * double(sorted.size())));
-      std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(k), sorted.end());
-      tau = sorted[k];
-    }
-    // Relative tuft density per cell (1 = dense patch), then scale to the budget.
-    std::vector<float> dens(mask.size(), 0.f);
-    double total = 0;
-    for (std::size_t k = 0; k < mask.size(); ++k) {
-      const double d = dist[k];
-      double rho = 0;
-      if (d < tw / 2 - 0.2) {
-        rho = cover > 0 ? (d < 0.35 ? 0.25 : 0.02) : 0.0;  // centre strip between the wheel tracks
-      } else if (mask[k] > tau) {
-        const double zone = d < 40.0 ? 1.0 - 0.65 * smoothstep(15.0, 40.0, d) : 0.1;
-        rho = std::clamp((mask[k] - tau) / 0.3, 0.5, 1.0) * zone;
-      }
-      dens[k] = float(rho);
-      total += rho;
-    }
-    const double blades_per_tuft = 5.5;
-    const double max_tufts_per_m2 = 6.0;
-    const double blade_budget = 45000.0 * area_ha * std::min(cover / 0.35, 1.6);
-    const double tufts_per_m2 =
-        total > 0 ? std::min(max_tufts_per_m2, blade_budget / (blades_per_tuft * total * cs * cs)) : 0.0;
-    for (int j = 0; j < nc; ++j)
-      for (int i = 0; i < nc; ++i) {
-        const std::size_t k = std::size_t(j) * nc + i;
-        if (dens[k] <= 0) continue;
-        const int tufts = rng.poisson(dens[k] * tufts_per_m2 * cs * cs);
-        for (int t = 0; t < tufts; ++t) {
-          const Eigen::Vector2d q(lo.x() + (i + rng.uniform()) * cs, lo.y() + (j + rng.uniform()) * cs);
-          const double d = near_trail.distance(q);
-          const bool on = d < tw / 2 - 0.2;
-          const double th = on ? rng.uniform(0.08, 0.25)
-                               : std::clamp(0.5 + 0.15 * tall(q.x(), q.y()) + 0.08 * rng.normal(), 0.2, 0.8);
-          const Eigen::Vector3d base(q.x(), q.y(), ground(q.x(), q.y()) - 0.02);
-          // The dense lower part of the tuft: one small vertical disc.
-          const double dz = rng.uniform(0.2, 0.35) * th, daz = rng.uniform(0, kPi);
-          add_disc(w.discs, base + Eigen::Vector3d(0, 0, 0.02 + dz), Eigen::Vector3d(std::cos(daz), std::sin(daz), 0.0),
-                   std::min(0.06, dz), SemanticClass::Grass);
-          const int blades = rng.integer(3, 8);
-          for (int b = 0; b < blades; ++b) {
-            const double az = rng.uniform(0, 2 * kPi), tilt = rng.uniform(5, 25) * kDeg;
-            const double bend = tilt + rng.uniform(10, 35) * kDeg, len = th * rng.uniform(0.6, 1.0);
-            const Eigen::Vector3d h(std::cos(az), std::sin(az), 0);
-            const Eigen::Vector3d p0 = base + rng.uniform(0.0, 0.05) * h;
-            const Eigen::Vector3d p1 =
-                p0 + 0.55 * len * (std::sin(tilt) * h + std::cos(tilt) * Eigen::Vector3d::UnitZ());
-            const Eigen::Vector3d p2 =
-                p1 + 0.45 * len * (std::sin(bend) * h + std::cos(bend) * Eigen::Vector3d::UnitZ());
-            const double r = rng.uniform(0.003, 0.005);
-            add_cone(w.cones, p0, p1, r, 0.7 * r, SemanticClass::Grass);
-            add_cone(w.cones, p1, p2, 0.7 * r, 0.3 * r, SemanticClass::Grass);
-          }
-        }
-      }
-  }
-
-  // --- Rocks: perturbed, flattened icospheres 0.2-1.2 m, sunk 20-50 % into the ground, off the trail.
-  {
-    Rng rng(cfg.seed, kRock);
-    std::vector<Eigen::Vector3d> unit;
-    std::vector<Eigen::Vector3i> faces;
-    icosphere(unit, faces, 2);
-    std::vector<std::vector<int>> nbr(unit.size());
-    for (const auto& f : faces)
-      for (int e = 0; e < 3; ++e) nbr[std::size_t(f[e])].push_back(f[(e + 1) % 3]);
-    const int n = int(std::lround(std::max(cfg.rocks_per_ha, 0.0) * area_ha));
-    for (int i = 0; i < n; ++i)
-      for (int attempt = 0; attempt < 50; ++attempt) {
-        const double D = 0.2 + 1.0 * std::pow(rng.uniform(), 1.5);
-        const double a = D / 2, b = a * rng.uniform(0.6, 1.0), c = a * rng.uniform(0.4, 0.8);
-        const Eigen::Vector2d q(rng.uniform(-half, half), rng.uniform(-half, half));
-        if (near_trail.distance(q) < tw / 2 + 0.3 + a || footpath(q) < 0.8 + a) continue;
-        const bool clear = tree_grid.for_near(q, base_radius(cfg.dbh_max_m) + a + 0.1, [&](int k) {
-          return (plans[std::size_t(k)].xy - q).norm() >= base_radius(plans[std::size_t(k)].dbh) + a + 0.1;
-        });
-        if (!clear) continue;
-        // Smooth random bumps: per-vertex noise averaged over neighbours twice.
-        std::vector<double> bump(unit.size());
-        for (double& v : bump) v = rng.uniform(-1, 1);
-        for (int pass = 0; pass < 2; ++pass) {
-          std::vector<double> nb(bump.size());
-          for (std::size_t v = 0; v < bump.size(); ++v) {
-            double s = bump[v];
-            for (int u : nbr[v]) s += bump[std::size_t(u)];
-            nb[v] = s / double(nbr[v].size() + 1);
-          }
-          bump = std::move(nb);
-        }
-        const double yaw = rng.uniform(0, 2 * kPi), sink = rng.uniform(0.2, 0.5);
-        const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        const Eigen::Vector3d centre(q.x(), q.y(), ground(q.x(), q.y()) + c * (1.0 - 2.0 * sink));
-        Mesh m;
-        m.label = id(SemanticClass::Rock);
-        for (std::size_t v = 0; v < unit.size(); ++v) {
-          const Eigen::Vector3d p = unit[v].cwiseProduct(Eigen::Vector3d(a, b, c)) * (1.0 + 0.35 * bump[v]);
-          m.vertices.push_back(f3(centre + R * p));
-        }
-        m.triangles = faces;
-        w.meshes.push_back(std::move(m));
-        break;
-      }
-    // Small stones (spheres, 4-12 cm, half sunk), off the trail.
-    Rng srng(cfg.seed, kStone);
-    for (int i = 0; i < 3 * n; ++i) {
-      const Eigen::Vector2d q(srng.uniform(-half, half), srng.uniform(-half, half));
-      const double r = srng.uniform(0.04, 0.12);
-      if (near_trail.distance(q) < tw / 2 + 0.2) continue;
-      Sphere s;
-      s.center = f3(Eigen::Vector3d(q.x(), q.y(), ground(q.x(), q.y()) - 0.3 * r));
-      s.radius = float(r);
-      s.label = id(SemanticClass::Rock);
-      w.spheres.push_back(s);
-    }
-  }
-
-  // --- Deadwood: fallen logs, horizontal tapered cones 2-10 m resting on (partly in) the terrain.
-  {
-    Rng rng(cfg.seed, kDeadwood);
-    const int n = int(std::lround(std::max(cfg.deadwood_per_ha, 0.0) * area_ha));
-    for (int i = 0; i < n; ++i)
-      for (int attempt = 0; attempt < 50; ++attempt) {
-        const double len = 2.0 + 8.0 * std::pow(rng.uniform(), 1.5);
-        const double r = std::min(0.08 + 0.22 * std::pow(rng.uniform(), 1.5), 0.03 * len + 0.08);
-        const double az = rng.uniform(0, 2 * kPi);
-        const Eigen::Vector2d c(rng.uniform(-half, half), rng.uniform(-half, half)), dir(std::cos(az), std::sin(az));
-        const int segs = std::max(1, int(std::ceil(len / 1.0)));
-        std::vector<Eigen::Vector2d> pts;
-        bool ok = true;
-        for (int k = 0; k <= segs && ok; ++k) {
-          const Eigen::Vector2d q = c + dir * (len * (double(k) / segs - 0.5));
-          ok = inside(q, 0.0) && near_trail.distance(q) >= tw / 2 + 0.3 + r && footpath(q) >= 0.8 + r &&
-               tree_grid.for_near(q, base_radius(cfg.dbh_max_m) + r + 0.1, [&](int t) {
-                 return (plans[std::size_t(t)].xy - q).norm() >= base_radius(plans[std::size_t(t)].dbh) + r + 0.1;
-               });
-          pts.push_back(q);
-        }
-        if (!ok) continue;
-        // Joints ~1 m apart on the ground, raised where the ground between two joints
-        // bulges above their chord; the centre line 50-90 % of a radius above that
-        // (the log is partly sunk, never buried).
-        const double embed = rng.uniform(0.5, 0.9);
-        std::vector<double> g0(pts.size()), rest(pts.size());
-        for (std::size_t k = 0; k < pts.size(); ++k) rest[k] = g0[k] = ground(pts[k].x(), pts[k].y());
-        for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
-          double bulge = 0;
-          for (double f : {0.25, 0.5, 0.75}) {
-            const Eigen::Vector2d q = pts[k] + f * (pts[k + 1] - pts[k]);
-            bulge = std::max(bulge, ground(q.x(), q.y()) - ((1 - f) * g0[k] + f * g0[k + 1]));
-          }
-          rest[k] = std::max(rest[k], g0[k] + bulge);
-          rest[k + 1] = std::max(rest[k + 1], g0[k + 1] + bulge);
-        }
-        for (int k = 0; k < segs; ++k) {
-          const double ra = r * (1.0 - 0.25 * k / segs), rb = r * (1.0 - 0.25 * (k + 1) / segs);
-          const Eigen::Vector3d a(pts[k].x(), pts[k].y(), rest[std::size_t(k)] + embed * ra);
-          const Eigen::Vector3d b(pts[k + 1].x(), pts[k + 1].y(), rest[std::size_t(k) + 1] + embed * rb);
-          add_cone(w.cones, a, b, ra, rb, SemanticClass::Deadwood);
-        }
-        break;
-      }
-  }
-  // --- Tree foliage with what is left of the primitive budget: ~575k primitives per
-  // hectare in all (2.3 M on the default 4 ha tile; the Embree build stays ~1 s),
-  // foliage between 100k and 300k discs per hectare. Dense stands get sparser crowns.
-  {
-    std::size_t others = w.cones.size() + w.discs.size() + w.spheres.size() + 2 * std::size_t(hf.nx - 1) * (hf.ny - 1);
-    for (const auto& m : w.meshes) others += m.triangles.size();
-    const double budget = std::clamp(575000.0 * area_ha - double(others), 100000.0 * area_ha, 300000.0 * area_ha);
-    double wanted = 0;
-    for (const auto& c : clumps) wanted += discs_wanted(c);
-    const double scale = wanted > budget ? budget / wanted : 1.0;
-    Rng rng(cfg.seed, kLeaves);
-    for (const auto& c : clumps)
-      leaf_clump(w, rng, c.centre, c.radius, std::max(3, int(std::lround(discs_wanted(c) * scale))), c.conifer);
-  }
+  plant_trees(site, shape_rng);
+  const std::vector<Overhang> overhangs = plan_overhangs(site, shape_rng, w.terrain);
+  const std::vector<Clump> clumps = build_trees(w, site, shape_rng, overhangs);
+  add_shrubs(w, site);
+  add_grass(w, site);
+  add_rocks(w, site);
+  add_stones(w, site);
+  add_deadwood(w, site);
+  add_foliage(w, site, clumps);
   return w;
 }
 
