@@ -142,6 +142,126 @@ Eigen::Vector2d roll_pitch_from_normal(const Eigen::Vector3d& n, double yaw) {
   return {-std::asin(std::clamp(l.y(), -1.0, 1.0)), std::atan2(l.x(), l.z())};
 }
 
+
+constexpr double kRamp = 2.0;  // s, C2 ramp from rest to the cruise speed and back
+
+// Progress s(t) along the trail: C2 ramp up over kRamp after the standstill ts, cruise at vc;
+// if the trail (usable length L) is too short, slow down (to at most half speed) and come
+// to rest at its end. Loop: legs of ramp up, cruise, ramp down (C2, at rest at both ends),
+// alternately out and back.
+struct Progress {
+  double ts = 0.0, L = 0.0, vc = 0.0;
+  double t_stop = -1.0;  // < 0: never stops
+  bool loop = false;
+  double T_leg = 0.0;
+
+  Progress(double length, double speed, double standstill, double duration, bool loop_wanted)
+      : ts(standstill), L(length), vc(speed) {
+    const double Tr = kRamp;
+    if (speed > 0.0 && speed * Tr * smoothstep_integral((duration - ts) / Tr) > L) {
+      const double T = duration - ts - Tr;
+      vc = T > 0.0 ? std::clamp(L / T, 0.5 * speed, speed) : speed;
+      t_stop = ts + Tr + L / vc;
+    }
+    loop = loop_wanted && speed > 0.0 && L >= speed * Tr;
+    T_leg = loop ? L / speed + Tr : 0.0;
+    if (loop) vc = speed, t_stop = -1.0;
+  }
+
+  double operator()(double t) const {
+    const double Tr = kRamp;
+    if (loop) {
+      const double tau = std::max(0.0, t - ts);
+      const double leg = std::floor(tau / T_leg), r = tau - leg * T_leg;
+      const double s = std::clamp(vc * Tr * (smoothstep_integral(r / Tr) - smoothstep_integral((r - T_leg + Tr) / Tr)), 0.0, L);
+      return std::fmod(leg, 2.0) == 0.0 ? s : L - s;
+    }
+    double s = vc * Tr * smoothstep_integral((t - ts) / Tr);
+    if (t_stop >= 0.0) s -= vc * Tr * smoothstep_integral((t - t_stop + Tr) / Tr);
+    return std::clamp(s, 0.0, L);
+  }
+};
+
+// Seeded lateral wander off the trail centre (< 0.5 m), faded in over the first 5 m.
+struct Wander {
+  double a1, a2, l1, l2, ph1, ph2;
+  double operator()(double s) const {
+    return smoothstep(s / 5.0) * (a1 * std::sin(2.0 * kPi * s / l1 + ph1) + a2 * std::sin(2.0 * kPi * s / l2 + ph2));
+  }
+};
+
+Wander draw_wander(Rng& rng, Platform platform) {
+  const double amp = platform == Platform::Harvester ? 0.5 : 1.0;
+  Wander w;
+  w.a1 = 0.2 * amp, w.a2 = (platform == Platform::Backpack ? 0.1 : 0.05) * amp;
+  w.l1 = rng.uniform(15.0, 30.0), w.l2 = rng.uniform(5.0, 10.0);
+  w.ph1 = rng.uniform(0.0, 2.0 * kPi), w.ph2 = rng.uniform(0.0, 2.0 * kPi);
+  return w;
+}
+
+// Yaw from the path tangent (chord of neighbouring control points), unwrapped; held when
+// the chord vanishes (at rest, up to control point K + 2).
+void heading_along_path(std::vector<Eigen::Vector3d>& rpy, const std::vector<Eigen::Vector3d>& pos,
+                        const std::vector<double>& s_ctrl, const TrailPath& path, int K) {
+  const int n = static_cast<int>(pos.size());
+  const Eigen::Vector2d t0 = path.tangent(0.0);
+  double yaw = std::atan2(t0.y(), t0.x());
+  for (int j = 0; j < n; ++j) {
+    if (j > K + 2) {
+      Eigen::Vector2d d = (pos[std::min(j + 1, n - 1)] - pos[j - 1]).head<2>();
+      if (s_ctrl[std::min(j + 1, n - 1)] < s_ctrl[j - 1]) d = -d;  // loop: backing along the trail
+      if (d.norm() > 1e-6) yaw += wrap_pi(std::atan2(d.y(), d.x()) - yaw);
+    }
+    rpy[j].z() = yaw;
+  }
+}
+
+// Backpack: small random roll/pitch sway (AR(1), |.| < 2.5 deg), faded in with the walk,
+// and occasional look-arounds: raised-cosine yaw bumps out and back, peak rate <= 0.7
+// max_yaw_rate, none while stopping at the trail's end.
+void backpack_motion(std::vector<Eigen::Vector3d>& rpy, Rng& rng, double dt, const Progress& progress,
+                     double duration, double max_yaw_rate) {
+  const int n = static_cast<int>(rpy.size());
+  const double ts = progress.ts, Tr = kRamp, t_stop = progress.t_stop;
+  const double deg = kPi / 180.0, rho = 0.8;
+  double r = 0.0, q = 0.0;
+  for (int j = 0; j < n; ++j) {
+    r = rho * r + std::sqrt(1.0 - rho * rho) * 1.0 * deg * rng.normal();
+    q = rho * q + std::sqrt(1.0 - rho * rho) * 1.0 * deg * rng.normal();
+    const double env = smoothstep(((j - 2) * dt - ts) / Tr);
+    rpy[j].x() = env * std::clamp(r, -2.5 * deg, 2.5 * deg);
+    rpy[j].y() = env * std::clamp(q, -2.5 * deg, 2.5 * deg);
+  }
+  const double max_rate = max_yaw_rate > 0.0 ? max_yaw_rate : 1.0;
+  double tb = ts + Tr + rng.uniform(3.0, 8.0);
+  while (tb < duration) {
+    const double A = (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(25.0, 60.0) * deg;
+    const double T = std::max(4.0 * dt, std::abs(A) * kPi / (0.7 * max_rate));
+    const bool walking = t_stop < 0.0 || tb + T < t_stop - Tr;  // not while stopping
+    for (int j = 0; j < n && walking; ++j) {
+      const double x = ((j - 2) * dt - tb) / T;
+      if (x > 0.0 && x < 1.0) rpy[j].z() += 0.5 * A * (1.0 - std::cos(2.0 * kPi * x));
+    }
+    tb += T + rng.uniform(8.0, 20.0);
+  }
+}
+
+// Wheels on the ground: roll/pitch from the terrain normal averaged over the footprint
+// (centre and four points `half` m ahead, behind and to the sides).
+void follow_terrain(std::vector<Eigen::Vector3d>& rpy, const std::vector<Eigen::Vector3d>& pos,
+                    const Heightfield& terrain, double half) {
+  for (std::size_t j = 0; j < pos.size(); ++j) {
+    const double c = std::cos(rpy[j].z()), s = std::sin(rpy[j].z());
+    const Eigen::Vector2d f(c * half, s * half), l(-s * half, c * half), xy = pos[j].head<2>();
+    Eigen::Vector3d nsum = terrain.normal(xy.x(), xy.y());
+    for (const Eigen::Vector2d& o : {f, Eigen::Vector2d(-f), l, Eigen::Vector2d(-l)})
+      nsum += terrain.normal(xy.x() + o.x(), xy.y() + o.y());
+    const Eigen::Vector2d rp = roll_pitch_from_normal(nsum.normalized(), rpy[j].z());
+    rpy[j].x() = rp.x();
+    rpy[j].y() = rp.y();
+  }
+}
+
 }  // namespace
 
 PlatformTrajectory PlatformTrajectory::from_control_points(const std::vector<Eigen::Vector3d>& positions,
@@ -226,41 +346,9 @@ PlatformTrajectory PlatformTrajectory::plan(const World& world, Platform platfor
 
   const double smooth_m = platform == Platform::Harvester ? 3.0 : platform == Platform::Ugv ? 2.0 : 1.5;
   const TrailPath path(world.trails.front(), world.terrain, smooth_m);
-
-  // Progress s(t) along the trail: C2 ramp up over Tr after the standstill, cruise at v_c;
-  // if the trail is too short, slow down (to at most half speed) and come to rest at its end.
-  const double Tr = 2.0, speed = std::max(0.0, config.speed_mps);
-  const double L = std::max(0.0, path.length() - 0.5);
-  double vc = speed, t_stop = -1.0;  // t_stop < 0: never stops
-  if (speed > 0.0 && speed * Tr * smoothstep_integral((duration - ts) / Tr) > L) {
-    const double T = duration - ts - Tr;
-    vc = T > 0.0 ? std::clamp(L / T, 0.5 * speed, speed) : speed;
-    t_stop = ts + Tr + L / vc;
-  }
-  // Loop: legs of ramp up, cruise, ramp down (C2, at rest at both ends), alternately out and back.
-  const bool loop = config.loop && speed > 0.0 && L >= speed * Tr;
-  const double T_leg = loop ? L / speed + Tr : 0.0;
-  if (loop) vc = speed, t_stop = -1.0;
-  auto progress = [&](double t) {
-    if (loop) {
-      const double tau = std::max(0.0, t - ts);
-      const double leg = std::floor(tau / T_leg), r = tau - leg * T_leg;
-      const double s = std::clamp(vc * Tr * (smoothstep_integral(r / Tr) - smoothstep_integral((r - T_leg + Tr) / Tr)), 0.0, L);
-      return std::fmod(leg, 2.0) == 0.0 ? s : L - s;
-    }
-    double s = vc * Tr * smoothstep_integral((t - ts) / Tr);
-    if (t_stop >= 0.0) s -= vc * Tr * smoothstep_integral((t - t_stop + Tr) / Tr);
-    return std::clamp(s, 0.0, L);
-  };
-
-  // Seeded lateral wander (< 0.5 m), faded in over the first 5 m.
-  const double amp = platform == Platform::Harvester ? 0.5 : 1.0;
-  const double a1 = 0.2 * amp, a2 = (backpack ? 0.1 : 0.05) * amp;
-  const double l1 = rng.uniform(15.0, 30.0), l2 = rng.uniform(5.0, 10.0);
-  const double ph1 = rng.uniform(0.0, 2.0 * kPi), ph2 = rng.uniform(0.0, 2.0 * kPi);
-  auto wander = [&](double s) {
-    return smoothstep(s / 5.0) * (a1 * std::sin(2.0 * kPi * s / l1 + ph1) + a2 * std::sin(2.0 * kPi * s / l2 + ph2));
-  };
+  const Progress progress(std::max(0.0, path.length() - 0.5), std::max(0.0, config.speed_mps), ts, duration,
+                          config.loop);
+  const Wander wander = draw_wander(rng, platform);
 
   // Control point j sits at time t_j = (j - 2) dt: points 0..K+2 lie at s = 0, so the
   // first K segments ([0, ts]) are exactly at rest.
@@ -272,59 +360,14 @@ PlatformTrajectory PlatformTrajectory::plan(const World& world, Platform platfor
     const Eigen::Vector2d xy = path.point(s) + wander(s) * Eigen::Vector2d(-tng.y(), tng.x());
     pos[j] = Eigen::Vector3d(xy.x(), xy.y(), world.terrain.height(xy.x(), xy.y()) + config.base_height_m);
   }
-
-  // Yaw from the path tangent (chord of neighbouring control points), unwrapped; held when
-  // the chord vanishes (at rest).
-  const Eigen::Vector2d t0 = path.tangent(0.0);
-  double yaw = std::atan2(t0.y(), t0.x());
-  for (int j = 0; j < n; ++j) {
-    if (j > K + 2) {
-      Eigen::Vector2d d = (pos[std::min(j + 1, n - 1)] - pos[j - 1]).head<2>();
-      if (s_ctrl[std::min(j + 1, n - 1)] < s_ctrl[j - 1]) d = -d;  // loop: backing along the trail
-      if (d.norm() > 1e-6) yaw += wrap_pi(std::atan2(d.y(), d.x()) - yaw);
-    }
-    rpy[j].z() = yaw;
-  }
+  heading_along_path(rpy, pos, s_ctrl, path, K);
 
   TrajectoryConfig cfg = config;
   if (backpack) {
-    // Small random roll/pitch sway (AR(1), |.| < 2.5 deg) and occasional look-arounds:
-    // raised-cosine yaw bumps out and back, peak rate <= 0.7 max_yaw_rate.
-    const double deg = kPi / 180.0, rho = 0.8;
-    double r = 0.0, q = 0.0;
-    for (int j = 0; j < n; ++j) {
-      r = rho * r + std::sqrt(1.0 - rho * rho) * 1.0 * deg * rng.normal();
-      q = rho * q + std::sqrt(1.0 - rho * rho) * 1.0 * deg * rng.normal();
-      const double env = smoothstep(((j - 2) * dt - ts) / Tr);
-      rpy[j].x() = env * std::clamp(r, -2.5 * deg, 2.5 * deg);
-      rpy[j].y() = env * std::clamp(q, -2.5 * deg, 2.5 * deg);
-    }
-    const double max_rate = config.max_yaw_rate > 0.0 ? config.max_yaw_rate : 1.0;
-    double tb = ts + Tr + rng.uniform(3.0, 8.0);
-    while (tb < duration) {
-      const double A = (rng.uniform() < 0.5 ? -1.0 : 1.0) * rng.uniform(25.0, 60.0) * deg;
-      const double T = std::max(4.0 * dt, std::abs(A) * kPi / (0.7 * max_rate));
-      const bool walking = t_stop < 0.0 || tb + T < t_stop - Tr;  // not while stopping
-      for (int j = 0; j < n && walking; ++j) {
-        const double x = ((j - 2) * dt - tb) / T;
-        if (x > 0.0 && x < 1.0) rpy[j].z() += 0.5 * A * (1.0 - std::cos(2.0 * kPi * x));
-      }
-      tb += T + rng.uniform(8.0, 20.0);
-    }
+    backpack_motion(rpy, rng, dt, progress, duration, config.max_yaw_rate);
   } else {
-    // Wheels on the ground: roll/pitch from the terrain normal averaged over the footprint.
-    const double half = platform == Platform::Harvester ? 1.5 : 0.4;
-    for (int j = 0; j < n; ++j) {
-      const double c = std::cos(rpy[j].z()), s = std::sin(rpy[j].z());
-      const Eigen::Vector2d f(c * half, s * half), l(-s * half, c * half), xy = pos[j].head<2>();
-      Eigen::Vector3d nsum = world.terrain.normal(xy.x(), xy.y());
-      for (const Eigen::Vector2d& o : {f, Eigen::Vector2d(-f), l, Eigen::Vector2d(-l)})
-        nsum += world.terrain.normal(xy.x() + o.x(), xy.y() + o.y());
-      const Eigen::Vector2d rp = roll_pitch_from_normal(nsum.normalized(), rpy[j].z());
-      rpy[j].x() = rp.x();
-      rpy[j].y() = rp.y();
-    }
-    cfg.bob_amplitude_m = 0.0;
+    follow_terrain(rpy, pos, world.terrain, platform == Platform::Harvester ? 1.5 : 0.4);
+    cfg.bob_amplitude_m = 0.0;  // the gait terms are the backpack's
     cfg.yaw_sway_amplitude_rad = 0.0;
   }
 
