@@ -87,6 +87,155 @@ void write_tum_lines(const std::string& path, const std::vector<double>& t, cons
   io::write_tum(path, traj);
 }
 
+
+// A fresh sibling directory `.NAME.partial` next to out, with the sequence's subdirectories.
+fs::path make_partial_dir(const fs::path& out, bool camera) {
+  std::string name = ".";  // appended, not "." + name: GCC 12 warns falsely (-Wrestrict) on that once inlined
+  name += out.filename().string();
+  name += ".partial";
+  const fs::path tmp = out.parent_path() / name;
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp / "scans", ec);
+  fs::create_directories(tmp / "gt", ec);
+  if (camera) fs::create_directories(tmp / "camera", ec);
+  if (ec) throw Error("cannot create output directory: " + ec.message(), tmp.string());
+  return tmp;
+}
+
+// IMU over the whole sequence, one sample past the last scan end, with the true base pose
+// at each sample; returns the number of samples.
+std::size_t write_imu(const fs::path& tmp, const PlatformTrajectory& traj, const Preset& p, double duration,
+                      std::uint64_t seed) {
+  const std::vector<ImuSample> imu =
+      simulate_imu(traj, p.T_base_imu, p.imu_rate_hz, p.imu_noise, stream_seed(seed, 1), 0.0, duration + 1.5 / p.imu_rate_hz);
+  io::write_imu_csv((tmp / "imu.csv").string(), imu);
+  std::vector<double> t;
+  std::vector<SE3> poses;
+  for (const auto& s : imu) t.push_back(s.t), poses.push_back(traj.at(s.t).pose);
+  write_tum_lines((tmp / "gt" / "poses_imu.tum").string(), t, poses);
+  return imu.size();
+}
+
+// Footprint trace: the base projected onto the bare earth, at 20 Hz.
+void write_footprint(const fs::path& tmp, const PlatformTrajectory& traj, const World& world, double duration) {
+  std::string fp = "t,x,y,z,yaw\n";
+  char buf[160];
+  for (double tt = 0.0; tt <= duration + 1e-9; tt += 0.05) {
+    const SE3 T = traj.at(tt).pose;
+    const Eigen::Vector3d x = T.translation();
+    const Eigen::Vector3d fwd = T.rotation().col(0);
+    const int n = std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f,%.6f\n", tt, x.x(), x.y(),
+                                world.terrain.height(x.x(), x.y()), std::atan2(fwd.y(), fwd.x()));
+    fp.append(buf, std::size_t(n));
+  }
+  write_file_atomic((tmp / "gt" / "footprint.csv").string(), fp);
+}
+
+// One LiDAR scan per frame (and one camera image at each scan's middle, where dynamic
+// objects were placed), with the scan-end ground truth.
+void write_frames(const fs::path& tmp, Scene& scene, const LidarModel& lidar, const PlatformTrajectory& traj,
+                  const Preset& p, const SimulateOptions& opt, SimulateSummary& sum,
+                  const std::function<void(int, int)>& progress) {
+  const std::string dir = tmp.string();
+  const double period = 1.0 / lidar.rate_hz;
+  std::vector<double> scan_end_t;
+  std::vector<SE3> scan_end_pose;
+  std::string scans_csv = "index,start_s,end_s,points\n";
+  std::string camera_csv = "index,t\n";
+  const auto sensor_pose = [&](double t) { return traj.at(t).pose * p.T_base_lidar; };
+  for (int k = 0; k < opt.frames; ++k) {
+    const double ts = k * period;
+    scene.set_time(ts + 0.5 * period);
+    auto t0 = std::chrono::steady_clock::now();
+    const PointCloud cloud = simulate_scan(scene, lidar, sensor_pose, ts, stream_seed(opt.seed, 1000 + k));
+    sum.lidar_s += seconds_since(t0);
+    io::write_sequence_scan(dir, k, cloud);
+    sum.points += cloud.size();
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%d,%.9f,%.9f,%zu\n", k, ts, ts + period, cloud.size());
+    scans_csv += buf;
+    scan_end_t.push_back(ts + period);
+    scan_end_pose.push_back(traj.at(ts + period).pose);
+    if (opt.camera) {
+      const double tc = ts + 0.5 * period;
+      t0 = std::chrono::steady_clock::now();
+      const CameraImage img = render_camera(scene, p.camera, traj.at(tc).pose * p.T_base_camera);
+      sum.camera_s += seconds_since(t0);
+      io::write_png(io::sequence_image_path(dir, k, false), {img.width, img.height, 3, img.rgb});
+      io::write_png(io::sequence_image_path(dir, k, true), {img.width, img.height, 1, img.label});
+      std::snprintf(buf, sizeof buf, "%d,%.9f\n", k, tc);
+      camera_csv += buf;
+      ++sum.images;
+    }
+    if (progress) progress(k + 1, opt.frames);
+  }
+  write_file_atomic((tmp / "scans.csv").string(), scans_csv);
+  if (opt.camera) write_file_atomic((tmp / "camera" / "times.csv").string(), camera_csv);
+  write_tum_lines((tmp / "gt" / "poses_scan_end.tum").string(), scan_end_t, scan_end_pose);
+}
+
+// Ground-truth rasters around the driven path (+-20 m) at 0.1 m: bare-earth elevation and
+// the traversable mask. Adds the path length to sum.
+io::RasterMeta write_truth_rasters(const fs::path& tmp, const World& world, const PlatformTrajectory& traj,
+                                   const Preset& p, double duration, SimulateSummary& sum) {
+  io::RasterMeta r;
+  r.resolution = 0.1;
+  Eigen::Vector2d lo(1e18, 1e18), hi(-1e18, -1e18);
+  for (double tt = 0.0; tt <= duration + 1e-9; tt += 0.1) {
+    const Eigen::Vector2d xy = traj.at(tt).pose.translation().head<2>();
+    lo = lo.cwiseMin(xy), hi = hi.cwiseMax(xy);
+    if (tt > 0.0) sum.path_length_m += (xy - traj.at(tt - 0.1).pose.translation().head<2>()).norm();
+  }
+  r.origin_x = std::floor(lo.x() - 20.0), r.origin_y = std::floor(lo.y() - 20.0);
+  r.cols = int(std::ceil((hi.x() + 20.0 - r.origin_x) / r.resolution));
+  r.rows = int(std::ceil((hi.y() + 20.0 - r.origin_y) / r.resolution));
+  std::vector<float> elevation(std::size_t(r.rows) * r.cols);
+  for (int row = 0; row < r.rows; ++row)
+    for (int col = 0; col < r.cols; ++col)
+      elevation[std::size_t(row) * r.cols + col] = float(world.terrain.height(
+          r.origin_x + (col + 0.5) * r.resolution, r.origin_y + (row + 0.5) * r.resolution));
+  io::write_npy((tmp / "gt" / "elevation.npy").string(), elevation, r.rows, r.cols);
+  io::write_npy((tmp / "gt" / "traversable.npy").string(), traversable_mask(world, r, p.robot_height_m), r.rows,
+                r.cols);
+  return r;
+}
+
+io::SequenceMeta sequence_meta(const Preset& p, const SimulateOptions& opt, const LidarModel& lidar,
+                               const io::RasterMeta& raster) {
+  io::SequenceMeta meta;
+  meta.generator = "sylva simulate " SYLVA_VERSION;
+  meta.preset = p.name;
+  meta.seed = opt.seed;
+  meta.frames = opt.frames;
+  meta.robot_height_m = p.robot_height_m;
+  meta.footprint_length_m = p.footprint_length_m;
+  meta.footprint_width_m = p.footprint_width_m;
+  meta.lidar.model = lidar.name;
+  meta.lidar.rate_hz = lidar.rate_hz;
+  meta.lidar.rings = int(lidar.elevation_deg.size());
+  meta.lidar.columns = lidar.non_repetitive ? 0 : lidar.columns;
+  meta.lidar.min_range = lidar.min_range;
+  meta.lidar.max_range = lidar.max_range;
+  meta.lidar.T_base_lidar = io::to_pose_array(p.T_base_lidar);
+  meta.imu.rate_hz = p.imu_rate_hz;
+  meta.imu.gyro_noise_density = p.imu_noise.gyro_noise_density;
+  meta.imu.accel_noise_density = p.imu_noise.accel_noise_density;
+  meta.imu.gyro_bias_random_walk = p.imu_noise.gyro_bias_random_walk;
+  meta.imu.accel_bias_random_walk = p.imu_noise.accel_bias_random_walk;
+  meta.imu.T_base_imu = io::to_pose_array(p.T_base_imu);
+  meta.camera.enabled = opt.camera;
+  if (opt.camera) {
+    meta.camera.rate_hz = lidar.rate_hz;
+    meta.camera.width = p.camera.width, meta.camera.height = p.camera.height;
+    meta.camera.fx = p.camera.fx, meta.camera.fy = p.camera.fy, meta.camera.cx = p.camera.cx,
+    meta.camera.cy = p.camera.cy;
+    meta.camera.T_base_camera = io::to_pose_array(p.T_base_camera);
+  }
+  meta.raster = raster;
+  return meta;
+}
+
 }  // namespace
 
 Preset preset(const std::string& name) {
@@ -170,7 +319,7 @@ SimulateSummary simulate_sequence(const SimulateOptions& opt, const std::functio
   p.trajectory.loop = opt.loop;
 
   SimulateSummary sum;
-  auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
   const World world = generate_world(p.world);
   Scene scene(world);
   const double period = 1.0 / lidar.rate_hz;
@@ -180,128 +329,14 @@ SimulateSummary simulate_sequence(const SimulateOptions& opt, const std::functio
 
   // Everything goes into a sibling temp directory that is renamed into place at the end.
   const fs::path out(opt.out);
-  const fs::path tmp = out.parent_path() / ("." + out.filename().string() + ".partial");
+  const fs::path tmp = make_partial_dir(out, opt.camera);
   std::error_code ec;
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp / "scans", ec);
-  fs::create_directories(tmp / "gt", ec);
-  if (opt.camera) fs::create_directories(tmp / "camera", ec);
-  if (ec) throw Error("cannot create output directory: " + ec.message(), tmp.string());
-  const std::string dir = tmp.string();
-
   try {
-    // IMU over the whole sequence, one sample past the last scan end.
-    const std::vector<ImuSample> imu =
-        simulate_imu(traj, p.T_base_imu, p.imu_rate_hz, p.imu_noise, stream_seed(opt.seed, 1), 0.0, duration + 1.5 / p.imu_rate_hz);
-    io::write_imu_csv((tmp / "imu.csv").string(), imu);
-    sum.imu_samples = imu.size();
-    {
-      std::vector<double> t;
-      std::vector<SE3> poses;
-      for (const auto& s : imu) t.push_back(s.t), poses.push_back(traj.at(s.t).pose);
-      write_tum_lines((tmp / "gt" / "poses_imu.tum").string(), t, poses);
-      // Footprint trace: the base projected onto the bare earth, at 20 Hz.
-      std::string fp = "t,x,y,z,yaw\n";
-      char buf[160];
-      for (double tt = 0.0; tt <= duration + 1e-9; tt += 0.05) {
-        const SE3 T = traj.at(tt).pose;
-        const Eigen::Vector3d x = T.translation();
-        const Eigen::Vector3d fwd = T.rotation().col(0);
-        const int n = std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f,%.6f\n", tt, x.x(), x.y(),
-                                    world.terrain.height(x.x(), x.y()), std::atan2(fwd.y(), fwd.x()));
-        fp.append(buf, std::size_t(n));
-      }
-      write_file_atomic((tmp / "gt" / "footprint.csv").string(), fp);
-    }
-
-    std::vector<double> scan_end_t;
-    std::vector<SE3> scan_end_pose;
-    std::string scans_csv = "index,start_s,end_s,points\n";
-    std::string camera_csv = "index,t\n";
-    const auto sensor_pose = [&](double t) { return traj.at(t).pose * p.T_base_lidar; };
-    for (int k = 0; k < opt.frames; ++k) {
-      const double ts = k * period;
-      scene.set_time(ts + 0.5 * period);
-      t0 = std::chrono::steady_clock::now();
-      const PointCloud cloud = simulate_scan(scene, lidar, sensor_pose, ts, stream_seed(opt.seed, 1000 + k));
-      sum.lidar_s += seconds_since(t0);
-      io::write_sequence_scan(dir, k, cloud);
-      sum.points += cloud.size();
-      char buf[128];
-      std::snprintf(buf, sizeof buf, "%d,%.9f,%.9f,%zu\n", k, ts, ts + period, cloud.size());
-      scans_csv += buf;
-      scan_end_t.push_back(ts + period);
-      scan_end_pose.push_back(traj.at(ts + period).pose);
-      if (opt.camera) {
-        // One image per scan, at the scan's middle (where dynamic objects were placed).
-        const double tc = ts + 0.5 * period;
-        t0 = std::chrono::steady_clock::now();
-        const CameraImage img = render_camera(scene, p.camera, traj.at(tc).pose * p.T_base_camera);
-        sum.camera_s += seconds_since(t0);
-        io::write_png(io::sequence_image_path(dir, k, false), {img.width, img.height, 3, img.rgb});
-        io::write_png(io::sequence_image_path(dir, k, true), {img.width, img.height, 1, img.label});
-        std::snprintf(buf, sizeof buf, "%d,%.9f\n", k, tc);
-        camera_csv += buf;
-        ++sum.images;
-      }
-      if (progress) progress(k + 1, opt.frames);
-    }
-    write_file_atomic((tmp / "scans.csv").string(), scans_csv);
-    if (opt.camera) write_file_atomic((tmp / "camera" / "times.csv").string(), camera_csv);
-    write_tum_lines((tmp / "gt" / "poses_scan_end.tum").string(), scan_end_t, scan_end_pose);
-
-    // Ground-truth rasters around the driven path (+-20 m) at 0.1 m.
-    io::RasterMeta r;
-    r.resolution = 0.1;
-    Eigen::Vector2d lo(1e18, 1e18), hi(-1e18, -1e18);
-    for (double tt = 0.0; tt <= duration + 1e-9; tt += 0.1) {
-      const Eigen::Vector2d xy = traj.at(tt).pose.translation().head<2>();
-      lo = lo.cwiseMin(xy), hi = hi.cwiseMax(xy);
-      if (tt > 0.0) sum.path_length_m += (xy - traj.at(tt - 0.1).pose.translation().head<2>()).norm();
-    }
-    r.origin_x = std::floor(lo.x() - 20.0), r.origin_y = std::floor(lo.y() - 20.0);
-    r.cols = int(std::ceil((hi.x() + 20.0 - r.origin_x) / r.resolution));
-    r.rows = int(std::ceil((hi.y() + 20.0 - r.origin_y) / r.resolution));
-    std::vector<float> elevation(std::size_t(r.rows) * r.cols);
-    for (int row = 0; row < r.rows; ++row)
-      for (int col = 0; col < r.cols; ++col)
-        elevation[std::size_t(row) * r.cols + col] = float(world.terrain.height(
-            r.origin_x + (col + 0.5) * r.resolution, r.origin_y + (row + 0.5) * r.resolution));
-    io::write_npy((tmp / "gt" / "elevation.npy").string(), elevation, r.rows, r.cols);
-    io::write_npy((tmp / "gt" / "traversable.npy").string(), traversable_mask(world, r, p.robot_height_m), r.rows,
-                  r.cols);
-
-    io::SequenceMeta meta;
-    meta.generator = "sylva simulate " SYLVA_VERSION;
-    meta.preset = p.name;
-    meta.seed = opt.seed;
-    meta.frames = opt.frames;
-    meta.robot_height_m = p.robot_height_m;
-    meta.footprint_length_m = p.footprint_length_m;
-    meta.footprint_width_m = p.footprint_width_m;
-    meta.lidar.model = lidar.name;
-    meta.lidar.rate_hz = lidar.rate_hz;
-    meta.lidar.rings = int(lidar.elevation_deg.size());
-    meta.lidar.columns = lidar.non_repetitive ? 0 : lidar.columns;
-    meta.lidar.min_range = lidar.min_range;
-    meta.lidar.max_range = lidar.max_range;
-    meta.lidar.T_base_lidar = io::to_pose_array(p.T_base_lidar);
-    meta.imu.rate_hz = p.imu_rate_hz;
-    meta.imu.gyro_noise_density = p.imu_noise.gyro_noise_density;
-    meta.imu.accel_noise_density = p.imu_noise.accel_noise_density;
-    meta.imu.gyro_bias_random_walk = p.imu_noise.gyro_bias_random_walk;
-    meta.imu.accel_bias_random_walk = p.imu_noise.accel_bias_random_walk;
-    meta.imu.T_base_imu = io::to_pose_array(p.T_base_imu);
-    meta.camera.enabled = opt.camera;
-    if (opt.camera) {
-      meta.camera.rate_hz = lidar.rate_hz;
-      meta.camera.width = p.camera.width, meta.camera.height = p.camera.height;
-      meta.camera.fx = p.camera.fx, meta.camera.fy = p.camera.fy, meta.camera.cx = p.camera.cx,
-      meta.camera.cy = p.camera.cy;
-      meta.camera.T_base_camera = io::to_pose_array(p.T_base_camera);
-    }
-    meta.raster = r;
-    io::write_sequence_meta(dir, meta);
+    sum.imu_samples = write_imu(tmp, traj, p, duration, opt.seed);
+    write_footprint(tmp, traj, world, duration);
+    write_frames(tmp, scene, lidar, traj, p, opt, sum, progress);
+    const io::RasterMeta raster = write_truth_rasters(tmp, world, traj, p, duration, sum);
+    io::write_sequence_meta(tmp.string(), sequence_meta(p, opt, lidar, raster));
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;
