@@ -42,6 +42,8 @@ void validate(const GridConfig& c) {
 SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
     : config_(config),
       robot_height_(robot_height > 0 ? robot_height : config.robot_height),
+      log_odds_{logit(config.p_hit), logit(config.p_miss), logit(config.p_free), logit(config.p_soft),
+                float(config.log_odds_min), float(config.log_odds_max), float(config.occupied_log_odds)},
       map_(config.resolution, int(std::lround(config.length / config.resolution))) {
   validate(config_);
   if (!(robot_height_ > config_.obstacle_threshold && robot_height_ < config_.max_height))
@@ -51,9 +53,9 @@ SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
   ground_floor_ = map_.add_layer("ground_floor", kNaN);
   ground_ = map_.add_layer(layer::kGround, kNaN);
   ground_class_ = map_.add_layer(layer::kGroundClass, kNaN);
-  obstacle_class_l_ = map_.add_layer(layer::kObstacleClass, kNaN);
-  obstacle_lo_ = map_.add_layer(layer::kObstacleLogOdds, kNaN);
-  sky_lo_ = map_.add_layer(layer::kSkyLogOdds, kNaN);
+  obstacle_class_ = map_.add_layer(layer::kObstacleClass, kNaN);
+  obstacle_log_odds_ = map_.add_layer(layer::kObstacleLogOdds, kNaN);
+  sky_log_odds_ = map_.add_layer(layer::kSkyLogOdds, kNaN);
   obstacle_ = map_.add_layer(layer::kObstacle, kNaN);
   sky_ = map_.add_layer(layer::kSky, kNaN);
   clearance_ = map_.add_layer(layer::kClearance, kNaN);
@@ -61,7 +63,7 @@ SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
   obstacle_top_ = map_.add_layer(layer::kObstacleTop, kNaN);
   provisional_ = map_.add_layer(layer::kObstacleProvisional, kNaN);
   elevation_ = map_.add_layer(layer::kElevation, kNaN);
-  elevation_var_ = map_.add_layer(layer::kElevationVariance, kNaN);
+  elevation_variance_ = map_.add_layer(layer::kElevationVariance, kNaN);
   elevation_scan_ = map_.add_layer("elevation_scan", kNaN);
   merged_ = map_.add_layer(layer::kMerged, kNaN);
   slope_elevation_ = map_.add_layer(layer::kSlopeElevation, kNaN);
@@ -70,25 +72,25 @@ SemanticGrid::SemanticGrid(const GridConfig& config, double robot_height)
     ground_class_layers_.push_back(map_.add_layer(std::string("log_odds_ground_") + class_name(std::uint16_t(c)), 0.f));
     obstacle_class_layers_.push_back(map_.add_layer(std::string("log_odds_obstacle_") + class_name(std::uint16_t(c)), 0.f));
   }
-  obstacle_class_.assign(kNumClasses, false);
-  traversable_class_.assign(kNumClasses, false);
-  for (int k : config_.obstacle_classes) obstacle_class_[std::size_t(k)] = true;
-  protected_class_ = obstacle_class_;
-  protected_class_[id(SemanticClass::Dynamic)] = false;  // a walking person moves on: free space clears it
-  for (int k : config_.traversable_classes) traversable_class_[std::size_t(k)] = true;
+  is_obstacle_class_.assign(kNumClasses, false);
+  is_traversable_class_.assign(kNumClasses, false);
+  for (int k : config_.obstacle_classes) is_obstacle_class_[std::size_t(k)] = true;
+  is_static_obstacle_class_ = is_obstacle_class_;
+  is_static_obstacle_class_[id(SemanticClass::Dynamic)] = false;  // a walking person moves on: free space clears it
+  for (int k : config_.traversable_classes) is_traversable_class_[std::size_t(k)] = true;
   const std::size_t cells = std::size_t(map_.size()) * std::size_t(map_.size());
-  counts_ground_.assign(cells * kNumClasses, 0.f);
-  counts_obstacle_.assign(cells * kNumClasses, 0.f);
+  ground_class_hits_.assign(cells * kNumClasses, 0.f);
+  obstacle_class_hits_.assign(cells * kNumClasses, 0.f);
   obstacle_weight_.assign(cells, 0.f);
   soft_weight_.assign(cells, 0.f);
-  unknown_obstacle_.assign(cells, 0.f);
-  unknown_high_.assign(cells, 0.f);
+  unclassed_hits_.assign(cells, 0.f);
+  unclassed_high_hits_.assign(cells, 0.f);
   sky_hits_.assign(cells, 0.f);
-  passes_.assign(cells, 0.f);
-  low_z_.assign(cells, kNaN);
-  high_z_.assign(cells, kNaN);
+  band_crossings_.assign(cells, 0.f);
+  obstacle_low_z_.assign(cells, kNaN);
+  obstacle_high_z_.assign(cells, kNaN);
   low_returns_.assign(cells, 0.f);
-  touched_flag_.assign(cells, 0);
+  is_touched_.assign(cells, 0);
 }
 
 void SemanticGrid::integrate(const PointCloud& cloud, const Eigen::Vector3d& origin) {
@@ -118,29 +120,62 @@ void SemanticGrid::integrate(const PointCloud& cloud, const Eigen::Vector3d& ori
 
 void SemanticGrid::update(const Eigen::Vector3d& base) {
   map_.move_to(base.head<2>());
+  bin_hits(base.z());     // ON §IV-B
+  estimate_ground();      // ON §IV-B
+  count_sector_hits();    // ON §IV-C
+  if (config_.free_space) carve();
+  hits_.clear();
+  origins_.clear();
+  // ON §IV-D class layers, §IV-E obstacle and sky layers, in the cells this step reached.
+  float* ground_class_log_odds[kNumClasses];
+  float* obstacle_class_log_odds[kNumClasses];
+  for (int c = 0; c < kNumClasses; ++c) {
+    ground_class_log_odds[c] = map_.data(ground_class_layers_[std::size_t(c)]).data();
+    obstacle_class_log_odds[c] = map_.data(obstacle_class_layers_[std::size_t(c)]).data();
+  }
+  for (const std::uint32_t s : touched_cells_) {
+    update_class_layers(s, ground_class_log_odds, obstacle_class_log_odds);
+    update_obstacle(s);
+    update_sky(s);
+    reset_cell(s);
+  }
+  // ON §IV-F: merged map, then slopes of both elevation maps.
+  const std::size_t cells = map_.data(elevation_).size();
+  for (std::size_t s = 0; s < cells; ++s) merge_cell(s);
+  slope_filter(map_, elevation_, slope_elevation_);
+  slope_filter(map_, merged_, slope_merged_);
+  ++steps_;
+}
+
+// ON §IV-B: h+ = min(h-, h(q)) per cell; the baseline elevation map fuses the same points. Points
+// of rigid obstacle classes (and canopy) do not feed the ground: a log or trunk cell whose ground
+// is hidden takes its neighbours' ground in the filter instead of its own top (docs/DECISIONS.md).
+void SemanticGrid::bin_hits(double base_z) {
   const float scan = float(steps_ % (1u << 24));
-  std::vector<float>& gmin = map_.data(ground_min_);
-  std::vector<float>& gmin_all = map_.data(ground_min_all_);
-  std::vector<float>& elev = map_.data(elevation_);
-  std::vector<float>& evar = map_.data(elevation_var_);
-  std::vector<float>& escan = map_.data(elevation_scan_);
-  const float elev_max = float(base.z() + config_.elevation.max_height_above_base);
-  // ON §IV-B: h+ = min(h-, h(q)); the baseline elevation map fuses the same points. Points of
-  // rigid obstacle classes (and canopy) do not feed the ground: a log or trunk cell whose ground
-  // is hidden takes its neighbours' ground in the filter instead of its own top (docs/DECISIONS.md).
-  slots_.assign(hits_.size(), kOutside);
-  touched_.clear();
+  std::vector<float>& lowest = map_.data(ground_min_);
+  std::vector<float>& lowest_any = map_.data(ground_min_all_);
+  std::vector<float>& elevation = map_.data(elevation_);
+  std::vector<float>& variance = map_.data(elevation_variance_);
+  std::vector<float>& elevation_scan = map_.data(elevation_scan_);
+  const float elevation_max = float(base_z + config_.elevation.max_height_above_base);
+  hit_slots_.assign(hits_.size(), kOutside);
+  touched_cells_.clear();
   for (std::size_t k = 0; k < hits_.size(); ++k) {
     const Hit& h = hits_[k];
     const Eigen::Vector2i g = map_.lattice(Eigen::Vector2d(h.x, h.y));
     if (!map_.contains(g)) continue;
     const std::size_t s = map_.slot(g);
-    slots_[k] = std::uint32_t(s);
-    if (!(gmin_all[s] <= h.z)) gmin_all[s] = h.z;
-    if (!excluded_from_ground(h.label) && !(gmin[s] <= h.z)) gmin[s] = h.z;
-    if (h.z <= elev_max) fuse_height(elev[s], evar[s], escan[s], h.z, h.variance, scan, config_.elevation);
-    if (!touched_flag_[s]) touched_flag_[s] = 1, touched_.push_back(std::uint32_t(s));
+    hit_slots_[k] = std::uint32_t(s);
+    if (!(lowest_any[s] <= h.z)) lowest_any[s] = h.z;
+    if (!excluded_from_ground(h.label) && !(lowest[s] <= h.z)) lowest[s] = h.z;
+    if (h.z <= elevation_max)
+      fuse_height(elevation[s], variance[s], elevation_scan[s], h.z, h.variance, scan, config_.elevation);
+    touch(s);
   }
+}
+
+// ON §IV-B: the mean-radius filter over the lowest returns smooths them into the ground layer.
+void SemanticGrid::estimate_ground() {
   if (config_.ground_max_step > 0) {  // cells far above their neighbourhood's minimum are not ground
     circular_min_filter(map_, ground_min_, ground_floor_, config_.ground_filter_radius);
     reject_above(map_, ground_min_, ground_floor_, ground_floor_, config_.ground_max_step);
@@ -151,142 +186,159 @@ void SemanticGrid::update(const Eigen::Vector3d& base) {
   // Nothing returns from below the ground, so a cell's lowest return bounds its ground: the mean
   // filter must not lift it above that (next to a low log, whose top cells raise the mean, the
   // log's own returns would fall under unknown_min_height).
+  const std::vector<float>& lowest = map_.data(ground_min_);
   std::vector<float>& ground = map_.data(ground_);
   for (std::size_t s = 0; s < ground.size(); ++s)
-    if (gmin[s] < ground[s]) ground[s] = gmin[s];
+    if (lowest[s] < ground[s]) ground[s] = lowest[s];
+}
 
-  // ON §IV-C: sectors relative to the smoothed ground; per-cell hits of this step.
+// ON §IV-C: each hit's sector relative to the smoothed ground, counted per cell for this step:
+// class hits of the ground and obstacle sectors (§IV-D), obstacle evidence and sky hits (§IV-E).
+void SemanticGrid::count_sector_hits() {
+  const std::vector<float>& ground = map_.data(ground_);
   for (std::size_t k = 0; k < hits_.size(); ++k) {
-    if (slots_[k] == kOutside) continue;
+    if (hit_slots_[k] == kOutside) continue;
     const Hit& h = hits_[k];
-    const std::size_t s = slots_[k];
+    const std::size_t s = hit_slots_[k];
     const Sector sec = sector_of(double(h.z) - ground[s], config_.obstacle_threshold, robot_height_, config_.max_height);
     const bool labelled = h.label != kNoSemantics && h.label != 0;
     if (sec == Sector::Ground || sec == Sector::Obstacle) low_returns_[s] += 1.f;
     if (sec == Sector::Ground) {
-      if (labelled) counts_ground_[s * kNumClasses + h.label] += h.weight;
+      if (labelled) ground_class_hits_[s * kNumClasses + h.label] += h.weight;
     } else if (sec == Sector::Obstacle) {
-      if (!(low_z_[s] <= h.z)) low_z_[s] = h.z;
-      if (!(high_z_[s] >= h.z)) high_z_[s] = h.z;
-      if (labelled) counts_obstacle_[s * kNumClasses + h.label] += h.weight;
+      if (!(obstacle_low_z_[s] <= h.z)) obstacle_low_z_[s] = h.z;
+      if (!(obstacle_high_z_[s] >= h.z)) obstacle_high_z_[s] = h.z;
+      if (labelled) obstacle_class_hits_[s * kNumClasses + h.label] += h.weight;
       if (h.label == kNoSemantics) obstacle_weight_[s] += 1.f;
-      else if (labelled && obstacle_class_[h.label]) obstacle_weight_[s] += h.weight;
+      else if (labelled && is_obstacle_class_[h.label]) obstacle_weight_[s] += h.weight;
       else if (labelled) soft_weight_[s] += h.weight;  // the camera says: not rigid
       else {  // outside the camera: the class layer decides
-        unknown_obstacle_[s] += 1.f;
-        if (h.z - ground[s] >= config_.unknown_min_height) unknown_high_[s] += 1.f;
+        unclassed_hits_[s] += 1.f;
+        if (h.z - ground[s] >= config_.unknown_min_height) unclassed_high_hits_[s] += 1.f;
       }
     } else if (sec == Sector::Sky) {
       sky_hits_[s] += 1.f;  // geometry only
     }
   }
-  if (config_.free_space) carve(ground);
-  hits_.clear();
-  origins_.clear();
+}
 
-  // ON §IV-D log-odds class layers; ON §IV-E obstacle and sky layers.
-  float* Lg[kNumClasses];
-  float* Lo[kNumClasses];
-  for (int c = 0; c < kNumClasses; ++c) Lg[c] = map_.data(ground_class_layers_[std::size_t(c)]).data();
-  for (int c = 0; c < kNumClasses; ++c) Lo[c] = map_.data(obstacle_class_layers_[std::size_t(c)]).data();
-  std::vector<float>& gclass = map_.data(ground_class_);
-  std::vector<float>& oclass = map_.data(obstacle_class_l_);
-  std::vector<float>& olo = map_.data(obstacle_lo_);
-  std::vector<float>& slo = map_.data(sky_lo_);
-  std::vector<float>& obst = map_.data(obstacle_);
-  std::vector<float>& sky = map_.data(sky_);
-  std::vector<float>& clear = map_.data(clearance_);
-  std::vector<float>& bottom = map_.data(obstacle_bottom_);
-  std::vector<float>& top = map_.data(obstacle_top_);
-  std::vector<float>& prov = map_.data(provisional_);
-  const float l_hit = logit(config_.p_hit), l_miss = logit(config_.p_miss), l_free = logit(config_.p_free),
-              l_soft = logit(config_.p_soft);
-  const float lo = float(config_.log_odds_min), hi = float(config_.log_odds_max), occ = float(config_.occupied_log_odds);
-  for (const std::uint32_t s : touched_) {
-    float* ng = &counts_ground_[std::size_t(s) * kNumClasses];
-    float* no = &counts_obstacle_[std::size_t(s) * kNumClasses];
-    float tg = 0, to = 0;
-    for (int c = 0; c < kNumClasses; ++c) tg += ng[c], to += no[c];
-    if (tg > 0) {
-      accumulate_class_log_odds(Lg, s, ng, kNumClasses, config_.probability_clamp, config_.class_log_odds_limit);
-      gclass[s] = float(argmax_class(Lg, s, kNumClasses));
-    }
-    if (to > 0) {
-      accumulate_class_log_odds(Lo, s, no, kNumClasses, config_.probability_clamp, config_.class_log_odds_limit);
-      oclass[s] = float(argmax_class(Lo, s, kNumClasses));
-    }
-    // ON §IV-E: LiDAR returns of this step combined with the obstacle-sector class layer: returns
-    // without a class of their own count when the cell's accumulated class is an obstacle class.
-    // A cell no class has reached yet counts them too with unknown_is_obstacle (conservative).
-    const bool confirmed = obstacle_weight_[s] > 0.f;  // a return of an obstacle class, or geometry only
-    if (std::isnan(oclass[s]))
-      obstacle_weight_[s] += config_.unknown_is_obstacle ? unknown_high_[s] : 0.f;
-    else if (obstacle_class_[std::size_t(oclass[s])])
-      obstacle_weight_[s] += unknown_obstacle_[s];
-    const bool obstacle_hit = obstacle_weight_[s] >= float(config_.min_obstacle_weight);
-    const bool sky_hit = sky_hits_[s] >= float(config_.min_sky_hits);
-    // Evidence from class-less returns only (before the camera saw the cell) is provisional.
-    if (obstacle_hit) prov[s] = confirmed ? 0.f : (std::isnan(prov[s]) ? 1.f : prov[s]);
-    // A step whose obstacle-sector returns the camera classed only as non-obstacle classes (leaves,
-    // tall grass) is evidence against a provisional obstacle, stronger than p_miss: it clears what
-    // class-less returns had raised (p_hit(i, j) per cell). Not against classed evidence: a class
-    // source that labels every point (the network) calls a trunk grass now and then.
-    const bool soft = !obstacle_hit && prov[s] == 1.f && soft_weight_[s] >= float(config_.min_obstacle_weight);
-    // "p_miss for every cell" (ON §IV-E): every cell with a return below robot height this step; a
-    // cell seen only above (a trunk's crown part at range) says nothing about its obstacle sector.
-    if (low_returns_[s] > 0 || obstacle_hit)
-      olo[s] = occupancy_update(std::isnan(olo[s]) ? 0.f : olo[s], obstacle_hit, l_hit, l_miss + (soft ? l_soft : 0.f),
-                                lo, hi);
-    // Free space from the beams (carve()): clears placeholders of class-less returns and things that
-    // moved away; cells whose class is a static obstacle class keep their evidence.
-    const bool static_obstacle = !std::isnan(oclass[s]) && protected_class_[std::size_t(oclass[s])];
-    const bool free = passes_[s] >= float(config_.free_min_beams) && !obstacle_hit;
-    if (free && !static_obstacle && !std::isnan(olo[s])) olo[s] = std::max(lo, olo[s] + l_free);
-    // Obstacle evidence whose returns all lie above robot height over today's ground was measured
-    // against a ground that has since dropped (at the start the ground is inside the LiDAR's blind
-    // ring, so leaves overhead were the lowest returns): an overhang, not an obstacle.
-    const bool lifted = !obstacle_hit && !static_obstacle && !std::isnan(bottom[s]) && !std::isnan(ground[s]) &&
-                        double(bottom[s]) - double(ground[s]) >= robot_height_;
-    if (lifted) olo[s] = lo, bottom[s] = top[s] = prov[s] = kNaN;
-    // The band is what the object's returns spanned since the cell was last free (one step can see
-    // only an arm's return; the union keeps the whole body's height for the beams to cross).
-    if (free) {
-      clear[s] = 1.f, prov[s] = kNaN;
-    } else if (obstacle_hit) {
-      const bool fresh = clear[s] != 0.f || std::isnan(bottom[s]);
-      bottom[s] = fresh ? low_z_[s] : std::min(bottom[s], low_z_[s]);
-      top[s] = fresh ? high_z_[s] : std::max(top[s], high_z_[s]);
-      clear[s] = 0.f;
-    }
-    if (low_returns_[s] + sky_hits_[s] > 0)
-      slo[s] = occupancy_update(std::isnan(slo[s]) ? 0.f : slo[s], sky_hit, l_hit, l_miss, lo, hi);
-    obst[s] = olo[s] > occ ? 1.f : 0.f;
-    sky[s] = slo[s] > occ ? 1.f : 0.f;
-    std::fill_n(ng, kNumClasses, 0.f);
-    std::fill_n(no, kNumClasses, 0.f);
-    passes_[s] = 0.f, low_z_[s] = high_z_[s] = kNaN;
-    obstacle_weight_[s] = soft_weight_[s] = sky_hits_[s] = low_returns_[s] = unknown_obstacle_[s] = unknown_high_[s] = 0.f;
-    touched_flag_[s] = 0;
+// ON §IV-D: this step's class hits n_c of each sector fused into its log-odds class layers; the
+// cell's class is the argmax.
+void SemanticGrid::update_class_layers(std::size_t s, float* const* ground_class_log_odds,
+                                       float* const* obstacle_class_log_odds) {
+  const float* ground_hits = &ground_class_hits_[s * kNumClasses];
+  const float* obstacle_hits = &obstacle_class_hits_[s * kNumClasses];
+  float ground_total = 0, obstacle_total = 0;
+  for (int c = 0; c < kNumClasses; ++c) ground_total += ground_hits[c], obstacle_total += obstacle_hits[c];
+  const double eps = config_.probability_clamp, limit = config_.class_log_odds_limit;
+  if (ground_total > 0) {
+    accumulate_class_log_odds(ground_class_log_odds, s, ground_hits, kNumClasses, eps, limit);
+    map_.data(ground_class_)[s] = float(argmax_class(ground_class_log_odds, s, kNumClasses));
   }
+  if (obstacle_total > 0) {
+    accumulate_class_log_odds(obstacle_class_log_odds, s, obstacle_hits, kNumClasses, eps, limit);
+    map_.data(obstacle_class_)[s] = float(argmax_class(obstacle_class_log_odds, s, kNumClasses));
+  }
+}
 
-  // ON §IV-F: merged map, then slopes of both elevation maps.
-  const std::size_t cells = elev.size();
-  for (std::size_t s = 0; s < cells; ++s) merge_cell(s);
-  slope_filter(map_, elevation_, slope_elevation_);
-  slope_filter(map_, merged_, slope_merged_);
-  ++steps_;
+// ON §IV-E: LiDAR returns of this step combined with the obstacle-sector class layer: returns
+// without a class of their own count when the cell's accumulated class is an obstacle class.
+// A cell no class has reached yet counts them too with unknown_is_obstacle (conservative).
+void SemanticGrid::update_obstacle(std::size_t s) {
+  const float cls = map_.data(obstacle_class_)[s];
+  float& log_odds = map_.data(obstacle_log_odds_)[s];
+  float& provisional = map_.data(provisional_)[s];
+  const bool confirmed = obstacle_weight_[s] > 0.f;  // a return of an obstacle class, or geometry only
+  if (std::isnan(cls))
+    obstacle_weight_[s] += config_.unknown_is_obstacle ? unclassed_high_hits_[s] : 0.f;
+  else if (is_obstacle_class_[std::size_t(cls)])
+    obstacle_weight_[s] += unclassed_hits_[s];
+  const bool hit = obstacle_weight_[s] >= float(config_.min_obstacle_weight);
+  // Evidence from class-less returns only (before the camera saw the cell) is provisional.
+  if (hit) provisional = confirmed ? 0.f : (std::isnan(provisional) ? 1.f : provisional);
+  // A step whose obstacle-sector returns the camera classed only as non-obstacle classes (leaves,
+  // tall grass) is evidence against a provisional obstacle, stronger than p_miss: it clears what
+  // class-less returns had raised (p_hit(i, j) per cell). Not against classed evidence: a class
+  // source that labels every point (the network) calls a trunk grass now and then.
+  const bool soft = !hit && provisional == 1.f && soft_weight_[s] >= float(config_.min_obstacle_weight);
+  // "p_miss for every cell" (ON §IV-E): every cell with a return below robot height this step; a
+  // cell seen only above (a trunk's crown part at range) says nothing about its obstacle sector.
+  const LogOdds& l = log_odds_;
+  if (low_returns_[s] > 0 || hit)
+    log_odds = occupancy_update(std::isnan(log_odds) ? 0.f : log_odds, hit, l.hit, l.miss + (soft ? l.soft : 0.f),
+                                l.min, l.max);
+  clear_obstacle(s, hit);
+  map_.data(obstacle_)[s] = log_odds > l.occupied ? 1.f : 0.f;
+}
+
+// Free space from the beams (carve()) and a ground that has dropped clear what an obstacle's
+// evidence no longer supports; the band of heights the obstacle spans is kept for the beams.
+void SemanticGrid::clear_obstacle(std::size_t s, bool hit) {
+  const float cls = map_.data(obstacle_class_)[s], ground = map_.data(ground_)[s];
+  float& log_odds = map_.data(obstacle_log_odds_)[s];
+  float& provisional = map_.data(provisional_)[s];
+  float& bottom = map_.data(obstacle_bottom_)[s];
+  float& top = map_.data(obstacle_top_)[s];
+  float& clearance = map_.data(clearance_)[s];
+  // Beams clear placeholders of class-less returns and things that moved away; cells whose class
+  // is a static obstacle class keep their evidence.
+  const bool static_obstacle = !std::isnan(cls) && is_static_obstacle_class_[std::size_t(cls)];
+  const bool free = band_crossings_[s] >= float(config_.free_min_beams) && !hit;
+  if (free && !static_obstacle && !std::isnan(log_odds)) log_odds = std::max(log_odds_.min, log_odds + log_odds_.free);
+  // Obstacle evidence whose returns all lie above robot height over today's ground was measured
+  // against a ground that has since dropped (at the start the ground is inside the LiDAR's blind
+  // ring, so leaves overhead were the lowest returns): an overhang, not an obstacle.
+  const bool lifted = !hit && !static_obstacle && !std::isnan(bottom) && !std::isnan(ground) &&
+                      double(bottom) - double(ground) >= robot_height_;
+  if (lifted) log_odds = log_odds_.min, bottom = top = provisional = kNaN;
+  // The band is what the object's returns spanned since the cell was last free (one step can see
+  // only an arm's return; the union keeps the whole body's height for the beams to cross).
+  if (free) {
+    clearance = 1.f, provisional = kNaN;
+  } else if (hit) {
+    const bool fresh = clearance != 0.f || std::isnan(bottom);
+    bottom = fresh ? obstacle_low_z_[s] : std::min(bottom, obstacle_low_z_[s]);
+    top = fresh ? obstacle_high_z_[s] : std::max(top, obstacle_high_z_[s]);
+    clearance = 0.f;
+  }
+}
+
+// ON §IV-E: the sky layer from geometry alone, updated in every cell with a return below
+// max_height this step.
+void SemanticGrid::update_sky(std::size_t s) {
+  float& log_odds = map_.data(sky_log_odds_)[s];
+  const bool hit = sky_hits_[s] >= float(config_.min_sky_hits);
+  const LogOdds& l = log_odds_;
+  if (low_returns_[s] + sky_hits_[s] > 0)
+    log_odds = occupancy_update(std::isnan(log_odds) ? 0.f : log_odds, hit, l.hit, l.miss, l.min, l.max);
+  map_.data(sky_)[s] = log_odds > l.occupied ? 1.f : 0.f;
+}
+
+// This step's per-cell accumulators back to empty for the next step.
+void SemanticGrid::reset_cell(std::size_t s) {
+  std::fill_n(&ground_class_hits_[s * kNumClasses], kNumClasses, 0.f);
+  std::fill_n(&obstacle_class_hits_[s * kNumClasses], kNumClasses, 0.f);
+  band_crossings_[s] = 0.f, obstacle_low_z_[s] = obstacle_high_z_[s] = kNaN;
+  obstacle_weight_[s] = soft_weight_[s] = sky_hits_[s] = low_returns_[s] = unclassed_hits_[s] =
+      unclassed_high_hits_[s] = 0.f;
+  is_touched_[s] = 0;
+}
+
+void SemanticGrid::touch(std::size_t s) {
+  if (!is_touched_[s]) is_touched_[s] = 1, touched_cells_.push_back(std::uint32_t(s));
 }
 
 // Free space from the beams (2.5-D, no voxels): a beam that crossed a cell within the height band
 // its last obstacle returns spanned, without returning there, says that object has gone (a person
 // walked on). Every free_beam_stride-th return is walked, 2-D DDA from its sensor origin.
-void SemanticGrid::carve(const std::vector<float>& ground) {
+void SemanticGrid::carve() {
   const double res = map_.resolution();
+  const std::vector<float>& ground = map_.data(ground_);
   const std::vector<float>& bottom = map_.data(obstacle_bottom_);
   const std::vector<float>& top = map_.data(obstacle_top_);
   const int stride = config_.free_beam_stride;  // >= 1 (validate)
   for (std::size_t k = 0; k < hits_.size(); k += std::size_t(stride)) {
-    if (slots_[k] == kOutside) continue;
+    if (hit_slots_[k] == kOutside) continue;
     const Hit& h = hits_[k];
     const Eigen::Vector3d& o = origins_[h.origin];
     const double x0 = o.x() / res, y0 = o.y() / res, x1 = h.x / res, y1 = h.y / res;
@@ -309,8 +361,8 @@ void SemanticGrid::carve(const std::vector<float>& ground) {
         // does not clear it), above the ground sector.
         if (!std::isnan(gr) && !std::isnan(low) && z > gr + config_.obstacle_threshold && z >= double(low) &&
             z < double(high) - config_.free_margin) {
-          if (passes_[s] == 0.f && !touched_flag_[s]) touched_flag_[s] = 1, touched_.push_back(std::uint32_t(s));
-          passes_[s] += 1.f;
+          touch(s);
+          band_crossings_[s] += 1.f;
         }
       }
       t_in = t_out;
@@ -327,7 +379,7 @@ void SemanticGrid::merge_cell(std::size_t s) {
   float& m = map_.data(merged_)[s];
   m = e;
   if (std::isnan(e) || std::isnan(g) || map_.data(obstacle_)[s] == 1.f) return;
-  const float gc = map_.data(ground_class_)[s], oc = map_.data(obstacle_class_l_)[s];
+  const float gc = map_.data(ground_class_)[s], oc = map_.data(obstacle_class_)[s];
   // An elevation surface higher than the robot above the ground is an overhang (the sky rule with the
   // elevation map as evidence): it covers branches seen while their ground was not (inside the
   // LiDAR's blind ring at the start), which were then their cell's lowest return, so ground sector.
@@ -335,8 +387,8 @@ void SemanticGrid::merge_cell(std::size_t s) {
   // Beams crossed the band of the cell's last obstacle returns and found nothing (carve()): what
   // raised the elevation map there has gone.
   const bool gone = map_.data(clearance_)[s] == 1.f;
-  const bool traversable = overhang || gone || map_.data(sky_)[s] == 1.f || (!std::isnan(gc) && traversable_class_[std::size_t(gc)]) ||
-                           (!std::isnan(oc) && traversable_class_[std::size_t(oc)]);
+  const bool traversable = overhang || gone || map_.data(sky_)[s] == 1.f || (!std::isnan(gc) && is_traversable_class_[std::size_t(gc)]) ||
+                           (!std::isnan(oc) && is_traversable_class_[std::size_t(oc)]);
   if (traversable && e > g + float(config_.merge_tolerance)) m = g;
 }
 

@@ -63,8 +63,8 @@ class SemanticGrid {
   int class_layer(bool obstacle_sector, int class_id) const {
     return (obstacle_sector ? obstacle_class_layers_ : ground_class_layers_)[std::size_t(class_id)];
   }
-  bool is_obstacle_class(int c) const { return c >= 0 && c < kNumClasses && obstacle_class_[std::size_t(c)]; }
-  bool is_traversable_class(int c) const { return c >= 0 && c < kNumClasses && traversable_class_[std::size_t(c)]; }
+  bool is_obstacle_class(int c) const { return c >= 0 && c < kNumClasses && is_obstacle_class_[std::size_t(c)]; }
+  bool is_traversable_class(int c) const { return c >= 0 && c < kNumClasses && is_traversable_class_[std::size_t(c)]; }
 
  private:
   struct Hit {  // one point of this step
@@ -73,28 +73,52 @@ class SemanticGrid {
     std::uint16_t label;  // kNumClasses: none
     std::uint16_t origin;  // index into origins_
   };
-  void carve(const std::vector<float>& ground);
-  void merge_cell(std::size_t s);
+  struct LogOdds {  // ON §IV-E occupancy updates: L(p) of each evidence, the clamp, the binary threshold
+    float hit, miss, free, soft, min, max, occupied;
+  };
+  // update() steps, in order.
+  void bin_hits(double base_z);  // §IV-B lowest returns and the baseline elevation map
+  void estimate_ground();        // §IV-B smoothed ground
+  void count_sector_hits();      // §IV-C
+  void carve();                  // free space from the beams
+  void update_class_layers(std::size_t s, float* const* ground_class_log_odds,
+                           float* const* obstacle_class_log_odds);  // §IV-D
+  void update_obstacle(std::size_t s);                // §IV-E
+  void clear_obstacle(std::size_t s, bool hit);
+  void update_sky(std::size_t s);                     // §IV-E
+  void reset_cell(std::size_t s);
+  void merge_cell(std::size_t s);                     // §IV-F
+  void touch(std::size_t s);  // marks a cell for this step's per-cell updates
   bool excluded_from_ground(std::uint16_t label) const {
-    return label < kNumClasses && (obstacle_class_[label] || label == id(SemanticClass::Canopy));
+    return label < kNumClasses && (is_obstacle_class_[label] || label == id(SemanticClass::Canopy));
   }
 
   GridConfig config_;
   double robot_height_;
+  LogOdds log_odds_;
   GridMap map_;
-  int ground_min_, ground_min_all_, ground_floor_, ground_, ground_class_, obstacle_class_l_, obstacle_lo_, sky_lo_, obstacle_, sky_, clearance_, obstacle_bottom_, obstacle_top_, provisional_, elevation_,
-      elevation_var_, elevation_scan_, merged_, slope_elevation_, slope_merged_;
-  std::vector<int> ground_class_layers_, obstacle_class_layers_;
-  std::vector<bool> obstacle_class_, traversable_class_, protected_class_;
+  // Layer indices (layer:: names).
+  int ground_min_, ground_min_all_, ground_floor_, ground_, ground_class_, obstacle_class_;
+  int obstacle_log_odds_, sky_log_odds_, obstacle_, sky_, clearance_, obstacle_bottom_, obstacle_top_, provisional_;
+  int elevation_, elevation_variance_, elevation_scan_, merged_, slope_elevation_, slope_merged_;
+  std::vector<int> ground_class_layers_, obstacle_class_layers_;  // per class, §IV-D log-odds
+  // Per class: obstacle class, traversable class (§IV-F), static obstacle (free space keeps its evidence).
+  std::vector<bool> is_obstacle_class_, is_traversable_class_, is_static_obstacle_class_;
   // This step: points, and per-touched-cell accumulators (reset after each update).
   std::vector<Hit> hits_;
   std::vector<Eigen::Vector3d> origins_;  // sensor origin per integrate() call of this step
-  std::vector<float> passes_;             // beams that crossed a cell within its obstacle band, this step
-  std::vector<std::uint32_t> slots_;  // per hit; kOutside if outside the window
-  double base_z_ = 0.0;
-  std::vector<float> counts_ground_, counts_obstacle_, obstacle_weight_, soft_weight_, unknown_obstacle_, unknown_high_, sky_hits_, low_returns_, low_z_, high_z_;
-  std::vector<std::uint8_t> touched_flag_;
-  std::vector<std::uint32_t> touched_;
+  std::vector<std::uint32_t> hit_slots_;  // per hit; kOutside if outside the window
+  std::vector<float> ground_class_hits_, obstacle_class_hits_;  // n_c per cell and class (§IV-D), by sector
+  std::vector<float> obstacle_weight_;      // obstacle evidence: obstacle-class weights, class-less geometry
+  std::vector<float> soft_weight_;          // obstacle-sector weight of non-obstacle classes
+  std::vector<float> unclassed_hits_;       // obstacle-sector returns of class 0 (outside the camera)
+  std::vector<float> unclassed_high_hits_;  // those at least unknown_min_height above the ground
+  std::vector<float> sky_hits_;
+  std::vector<float> low_returns_;          // ground- and obstacle-sector returns
+  std::vector<float> obstacle_low_z_, obstacle_high_z_;  // span of the obstacle-sector returns
+  std::vector<float> band_crossings_;       // beams that crossed a cell within its obstacle band
+  std::vector<std::uint8_t> is_touched_;
+  std::vector<std::uint32_t> touched_cells_;
   std::uint64_t steps_ = 0;
 };
 
