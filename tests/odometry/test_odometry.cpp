@@ -440,7 +440,7 @@ class EndToEnd : public ::testing::Test {
     std::size_t next = 0;
     double total_s = 0.0, max_err = 0.0, err = 0.0;
     int gaps = 0;
-    double iters = 0, kps = 0, pts = 0;
+    double iters = 0, kps = 0;
     int grav = 0;
     SE3 align;
     *path_length = 0.0;
@@ -455,7 +455,7 @@ class EndToEnd : public ::testing::Test {
       total_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       gaps += r.imu_gap;
       grav += r.gravity_term;
-      iters += r.iterations, kps += double(r.keypoints.size()), pts += double(r.deskewed.size());
+      iters += r.iterations, kps += double(r.keypoints.size());
       const SE3 gt = data_->traj->at(r.time).pose;
       if (k == 0) align = gt * r.pose.inverse(), prev_gt = gt.translation();
       *path_length += (gt.translation() - prev_gt).norm();
@@ -465,10 +465,10 @@ class EndToEnd : public ::testing::Test {
     }
     EXPECT_EQ(gaps, 0);
     std::printf("[ odometry ] use_imu=%d: %zu frames, %.2f m, final error %.3f m, max %.3f m, %.1f ms/frame,"
-                " %.1f iterations, %.0f keypoints, %.0f points/frame, gravity term on %d frames\n",
+                " %.1f iterations, %.0f keypoints, gravity term on %d frames\n",
                 int(use_imu), data_->scans.size(), *path_length, err, max_err,
                 1e3 * total_s / double(data_->scans.size()), iters / double(data_->scans.size()),
-                kps / double(data_->scans.size()), pts / double(data_->scans.size()), grav);
+                kps / double(data_->scans.size()), grav);
     return err;
   }
 };

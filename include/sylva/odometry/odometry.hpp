@@ -12,6 +12,7 @@
 #include "sylva/core/lie.hpp"
 #include "sylva/core/point_cloud.hpp"
 #include "sylva/odometry/config.hpp"
+#include "sylva/odometry/deskew.hpp"
 #include "sylva/odometry/registration.hpp"
 #include "sylva/odometry/velocity_filter.hpp"
 #include "sylva/odometry/voxel_hash_map.hpp"
@@ -23,7 +24,6 @@ struct FrameResult {
   double time = 0.0;         // scan end: stamp + last point time (absolute seconds)
   double start_time = 0.0;   // first point time
   SE3 start_pose;            // T^N_B at the first point (from the motion model), for redeskew()
-  std::vector<Eigen::Vector3d> deskewed;   // range-filtered, deskewed, base frame at `time`
   std::vector<Eigen::Vector3d> keypoints;  // registration keypoints Q, base frame
   bool imu_used = false;     // prediction and deskew from the IMU motion model
   bool gravity_term = false; // eq. 13 was applied (IMU used, |a_*| small)
@@ -53,7 +53,23 @@ class LidarInertialOdometry {
   const Eigen::Vector3d& gyro_bias() const { return gyro_bias_; }
 
  private:
+  struct Prediction {  // motion from the last scan end to this one's
+    bool imu_used = false, imu_gap = false;
+    ImuAverage avg;                  // mean IMU measurements over the interval
+    ImuMotionModel model;            // with IMU (eq. 7-9)
+    Vector6d xi = Vector6d::Zero();  // without: constant body twist per second
+    SE3 pose;                        // predicted T^N_B at scan end
+  };
+  // register_frame() steps, in order.
   void initialise(double t_end);
+  FrameResult first_frame(const std::vector<Eigen::Vector3d>& points, double t_start, double t_end);
+  Prediction predict(double t_end) const;
+  std::vector<Eigen::Vector3d> deskew(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
+                                      const Prediction& prediction, double t_end) const;
+  bool gravity_term(const Prediction& prediction) const;
+  RegistrationResult register_keypoints(const std::vector<Eigen::Vector3d>& keypoints, const Prediction& prediction,
+                                        double sigma, bool gravity) const;
+  void update_state(const Prediction& prediction, const SE3& pose, double t_end);
 
   OdometryConfig config_;
   SE3 T_base_lidar_, T_base_imu_;
