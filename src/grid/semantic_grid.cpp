@@ -387,7 +387,8 @@ void SemanticGrid::merge_cell(std::size_t s) {
   // Beams crossed the band of the cell's last obstacle returns and found nothing (carve()): what
   // raised the elevation map there has gone.
   const bool gone = map_.data(clearance_)[s] == 1.f;
-  const bool traversable = overhang || gone || map_.data(sky_)[s] == 1.f || (!std::isnan(gc) && is_traversable_class_[std::size_t(gc)]) ||
+  const bool traversable = overhang || gone || map_.data(sky_)[s] == 1.f ||
+                           (!std::isnan(gc) && is_traversable_class_[std::size_t(gc)]) ||
                            (!std::isnan(oc) && is_traversable_class_[std::size_t(oc)]);
   if (traversable && e > g + float(config_.merge_tolerance)) m = g;
 }
