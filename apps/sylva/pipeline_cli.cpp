@@ -28,6 +28,7 @@ CLI::App* add_common(CLI::App& app, const char* name, const char* help, const ch
   c->add_option("--imu-topic", r.source.imu_topic, "Bag: Imu topic (default: the only one)");
   c->add_option("--meta", r.source.ouster_metadata, "Ouster pcap: sensor metadata .json (default: found beside it)");
   c->add_option("--T-base-lidar", a.T_base_lidar, "LiDAR pose in the base frame 'x y z qx qy qz qw' (overrides the source's)");
+  c->add_flag("--no-eval", a.no_eval, "No evaluation against the simulator's truth (what a robot runs)");
   return c;
 }
 
@@ -127,6 +128,7 @@ void finish_request(PipelineArgs& a, Command command) {
   r.use_imu = !a.no_imu;
   r.grid = !a.no_grid;
   r.camera = !a.no_camera;
+  r.evaluate = !a.no_eval;
   if (a.queue > 0) r.config.runner.queue_capacity = std::size_t(a.queue);
   if (command != Command::Fuse) return;
   fusion::SegmentationConfig& s = r.config.segmentation;

@@ -17,7 +17,7 @@ struct PipelineArgs {
   int queue = 0;  // run --queue (0: the config's)
   // Overrides of config.segmentation for fuse (empty: the config's).
   std::string segmentation, class_map, dnn_model, dnn_model_config, input_size;
-  bool no_imu = false, no_grid = false, no_camera = false;
+  bool no_imu = false, no_grid = false, no_camera = false, no_eval = false;
   pipeline::LabelTransferRequest transfer;
   std::vector<std::string> train, val;
   std::string train_out;

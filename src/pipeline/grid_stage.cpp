@@ -60,8 +60,11 @@ void GridStage::process(Frame& f) {
   cloud.xyz = f.world.empty() ? world_points(f, T_base_lidar_) : f.world;
   for (Eigen::Vector3d& p : cloud.xyz) p = A * p;
   set_classes(f, semantics_, cloud);
-  if (semantics_ == GridSemantics::Labels && !f.cloud.has_label())
-    throw Error("grid semantics from labels need per-point labels (a simulated sequence)");
+  // A source labelled in part (SemanticKITTI: the first scans) feeds its other scans' geometry.
+  if (semantics_ == GridSemantics::Labels) {
+    if (f.cloud.has_label()) seen_labels_ = true;
+    else if (!seen_labels_) throw Error("grid semantics from labels need per-point labels (a simulated sequence)");
+  }
   const Eigen::Vector3d origin = f.world.empty() ? (f.T_end * T_base_lidar_).translation() : f.origin;
   grid_.integrate(cloud, A * origin);
   points_ += f.cloud.size();

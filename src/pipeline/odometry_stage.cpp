@@ -56,8 +56,9 @@ void OdometryStage::process(Frame& f) {
 // the sensor frame at the scan end; points closer than min_range to the sensor dropped.
 void OdometryStage::make_cloud(Frame& f) const {
   if (!f.posed) {
-    f.cloud = f.scan;
     f.cloud_index.clear();
+    if (options_.keep_scan) f.cloud = f.scan;
+    else f.cloud = std::move(f.scan), f.scan = PointCloud{};
     return;
   }
   const PointCloud d = odometry::redeskew(transformed(f.scan, T_base_lidar_), f.T_start, f.t_start, f.T_end, f.t_end,

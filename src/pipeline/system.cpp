@@ -113,6 +113,7 @@ std::unique_ptr<OdometryStage> make_pose_stage(const SystemRequest& r, const Pla
   OdometryStage::Options o;
   o.make_cloud = r.command != Command::Odometry;
   o.min_range = std::max(r.config.map.min_range, s.lidar_min_range);
+  o.keep_scan = r.command != Command::Classify;
   if (p.poses == "odometry") {
     odometry::OdometryConfig oc = r.config.odometry;
     if (!r.use_imu || source.imu().empty()) oc.use_imu = false;
@@ -146,14 +147,15 @@ struct Pipeline {
   std::string model;
   Pipeline(const FrameSource& source, const SystemRequest& r, const SystemCallbacks& cb)
       : runner(source, r.config.runner, RunnerCallbacks{cb.warning, cb.stop}),
-        trajectory(source.info(), resolve_poses(r, source.info()) == "odometry") {}
+        trajectory(source.info(), r.evaluate && resolve_poses(r, source.info()) == "odometry") {}
 };
 
 void add_stages(Pipeline& P, const SystemRequest& r, const Plan& p, const FrameSource& source) {
   const SourceInfo& s = source.info();
-  std::vector<StageId> timed = {StageId::Read, StageId::Odometry};
+  std::vector<StageId> timed = {StageId::Read};
   P.pose = static_cast<OdometryStage*>(&P.runner.add(make_pose_stage(r, p, s, source)));
-  if (r.command != Command::Odometry) timed.push_back(StageId::Redeskew);
+  if (p.poses != "none") timed.push_back(StageId::Odometry);
+  if (p.poses != "none" && r.command != Command::Odometry) timed.push_back(StageId::Redeskew);
   if (p.fusion) {
     P.runner.add(std::make_unique<FusionStage>(r.config.fusion, r.config.segmentation, s));
     timed.push_back(StageId::Segmentation), timed.push_back(StageId::Fusion);
@@ -188,6 +190,7 @@ void add_stages(Pipeline& P, const SystemRequest& r, const Plan& p, const FrameS
 void add_evaluation(Pipeline& P, const Plan& p, const SourceInfo& s, const SystemRequest& r) {
   P.runner.observe(P.trajectory);
   P.runner.observe(*P.timing);
+  if (!r.evaluate) return;
   if (P.classification && P.classification->network()) P.runner.observe(P.classes);
   if (P.map) P.runner.observe(*(P.voxels = std::make_unique<VoxelEvaluator>(P.map->map())));
   if (p.fusion) P.runner.observe(P.fusion);
@@ -273,12 +276,15 @@ void map_outputs(json& j, const SystemRequest& r, const Pipeline& P, const io::T
                  const std::optional<io::Trajectory>& truth) {
   const map::VdbMap& vdb = P.map->map();
   const std::vector<map::OccupiedVoxel> occupied = write_map(r.out, vdb, est, truth);
-  const eval::VoxelAccuracy acc = P.voxels->evaluate(occupied);
+  eval::VoxelAccuracy acc;
+  if (P.voxels) acc = P.voxels->evaluate(occupied);
+  else
+    for (const map::OccupiedVoxel& v : occupied) acc.traversable += v.p_traversability > 0.5f;
   j["map"] = {{"voxels_occupied", occupied.size()}, {"voxels_known", vdb.num_known()},
               {"voxels_traversable", acc.traversable}, {"memory_mb", vdb.memory_mb()},
               {"voxel_size_m", vdb.config().voxel_size}, {"max_range_m", vdb.config().max_range},
               {"points", P.map->points()}};
-  if (P.voxels->used()) {
+  if (P.voxels && P.voxels->used()) {
     j["map"]["voxel_traversability_accuracy"] = acc.accuracy();
     j["map"]["voxels_evaluated"] = acc.evaluated;
     j["map"]["traversability_input"] =

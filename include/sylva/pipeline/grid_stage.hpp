@@ -40,6 +40,7 @@ class GridStage : public Stage {
   std::function<std::optional<SE3>(const Frame&)> anchor_fn_;
   std::optional<SE3> anchor_;
   std::vector<std::string> snapshot_;
+  bool seen_labels_ = false;
 };
 
 }  // namespace sylva::pipeline

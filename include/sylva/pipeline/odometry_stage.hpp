@@ -19,6 +19,7 @@ class OdometryStage : public Stage {
   struct Options {
     bool make_cloud = true;   // fill Frame::cloud for later stages (false: poses only, `sylva odometry`)
     double min_range = 0.0;   // m from the sensor; closer points leave the cloud (with poses)
+    bool keep_scan = true;    // without poses: false moves the scan into the cloud (nothing reads it later)
   };
   // LiDAR-inertial odometry on the frames' scans and IMU samples.
   static std::unique_ptr<OdometryStage> lio(const odometry::OdometryConfig& config, const SourceInfo& source, Options o);

@@ -36,6 +36,7 @@ struct SystemRequest {
   bool use_imu = true;         // false: LiDAR-only odometry
   bool grid = true;            // run: false skips the grid
   bool camera = true;          // run: false skips camera fusion
+  bool evaluate = true;        // false: no evaluation against the source's truth (production runs)
   std::string mcap;            // odometry, run: the results as ROS 2 messages in an MCAP file
   std::string overlay_colour = "class";  // fuse: class | range
   std::size_t max_frames = 0;  // 0: all
