@@ -11,7 +11,7 @@ target_compile_definitions(sylva_compare_real PRIVATE SYLVA_SHARED_DATA="${SYLVA
 # sylva's VDB map against OctoMap, the peer to beat (issue 6, docs/RESULTS.md "Map").
 find_package(octomap REQUIRED)
 add_executable(sylva_bench_map bench_map.cpp)
-target_link_libraries(sylva_bench_map PRIVATE sylva_map sylva_sim sylva_io TBB::tbb octomap octomath)
+target_link_libraries(sylva_bench_map PRIVATE sylva_map sylva_odometry sylva_sim sylva_io TBB::tbb octomap octomath)
 
 # ROS 2 bag reading/writing throughput (issue 10, docs/RESULTS.md "ROS 2 recordings").
 add_executable(sylva_bench_ros bench_ros.cpp)
@@ -25,7 +25,7 @@ target_compile_definitions(sylva_bench_fusion PRIVATE SYLVA_SHARED_DATA="${SYLVA
 
 # Semantic grid merged-map update rate (issue 9, docs/RESULTS.md "Semantic grid").
 add_executable(sylva_bench_grid bench_grid.cpp)
-target_link_libraries(sylva_bench_grid PRIVATE sylva_grid sylva_map sylva_io)
+target_link_libraries(sylva_bench_grid PRIVATE sylva_grid sylva_odometry sylva_io)
 
 # Traversability network inference per scan by phase, peak RSS, KITTI IoU (issue 5, docs/RESULTS.md).
 add_executable(sylva_bench_learning bench_learning.cpp)

@@ -12,7 +12,7 @@
 #include "sylva/grid/semantic_grid.hpp"
 #include "sylva/io/sequence.hpp"
 #include "sylva/io/trajectory.hpp"
-#include "sylva/map/scan_input.hpp"
+#include "sylva/odometry/deskew.hpp"
 
 int main(int argc, char** argv) try {
   using namespace sylva;
@@ -30,9 +30,9 @@ int main(int argc, char** argv) try {
   for (int k = 0; k < frames; ++k) {
     PointCloud scan = io::read_sequence_scan(dir, k).cloud;
     remove_non_finite(scan);
-    const auto [ts, te] = map::scan_time_span(scan);
-    const SE3 T_end = map::pose_at(gt.stamps, gt.poses, te);
-    const map::WorldScan w = map::world_scan(scan, T_base_lidar, map::pose_at(gt.stamps, gt.poses, ts), T_end, meta.lidar.min_range);
+    const auto [ts, te] = scan_time_span(scan);
+    const SE3 T_end = io::pose_at(gt, te);
+    const odometry::WorldScan w = odometry::world_scan(scan, T_base_lidar, io::pose_at(gt, ts), T_end, meta.lidar.min_range);
     clouds[std::size_t(k)].xyz = w.points;
     clouds[std::size_t(k)].label = w.labels;
     origins[std::size_t(k)] = w.origin;

@@ -23,7 +23,8 @@
 #include "sylva/core/error.hpp"
 #include "sylva/io/sequence.hpp"
 #include "sylva/io/trajectory.hpp"
-#include "sylva/map/scan_input.hpp"
+#include "sylva/odometry/deskew.hpp"
+#include "sylva/core/classes.hpp"
 #include "sylva/map/traversability.hpp"
 #include "sylva/map/vdb_map.hpp"
 #include "sylva/sim/sequence.hpp"
@@ -118,19 +119,22 @@ int main(int argc, char** argv) {
     const sylva::SE3 T_bl = sylva::io::from_pose_array(meta.lidar.T_base_lidar);
     sylva::map::MapConfig config;  // 0.1 m, 30 m, OctoMap parameters
     frames = std::min(frames, meta.frames - skip);
-    std::vector<sylva::map::WorldScan> scans;
+    std::vector<sylva::odometry::WorldScan> scans;
     std::vector<std::vector<float>> logits;
     std::size_t points = 0;
     for (int k = skip; k < skip + frames; ++k) {
       const sylva::PointCloud scan = sylva::io::read_sequence_scan(seq, k).cloud;
-      const auto [t0, t1] = sylva::map::scan_time_span(scan);
-      sylva::map::WorldScan w = sylva::map::world_scan(scan, T_bl, sylva::map::pose_at(gt.stamps, gt.poses, t0),
-                                                       sylva::map::pose_at(gt.stamps, gt.poses, t1), meta.lidar.min_range);
+      const auto [t0, t1] = sylva::scan_time_span(scan);
+      sylva::odometry::WorldScan w = sylva::odometry::world_scan(scan, T_bl, sylva::io::pose_at(gt, t0),
+                                                       sylva::io::pose_at(gt, t1), meta.lidar.min_range);
       // Both maps get the very same float coordinates (OctoMap's point3d is float).
       for (auto& p : w.points) p = p.cast<float>().cast<double>();
       w.origin = w.origin.cast<float>().cast<double>();
       points += w.points.size();
-      logits.push_back(sylva::map::logits_from_labels(w.labels, config.score_clamp));
+      std::vector<float> scores(w.labels.size(), std::nanf(""));
+      for (std::size_t i = 0; i < w.labels.size(); ++i)
+        if (const auto t = sylva::traversability_target(w.labels[i])) scores[i] = *t;
+      logits.push_back(sylva::map::score_logits(scores, config.score_clamp));
       scans.push_back(std::move(w));
     }
     std::printf("map bench: %s (%s), frames %d..%d, %.0f points/scan, voxel %.2f m, max range %.0f m, %s ray walk\n",

@@ -5,8 +5,8 @@
 set -euo pipefail
 
 PACKAGES=(
-  # toolchain
-  build-essential cmake ninja-build ccache pkg-config git
+  # toolchain (python3: the function-length check in make test)
+  build-essential cmake ninja-build ccache pkg-config git python3
   # the sanitizer + libFuzzer build of make test / make fuzz (issue 12)
   clang libclang-rt-14-dev
   # core math, parallelism
@@ -20,8 +20,8 @@ PACKAGES=(
   libembree-dev
   # camera
   libopencv-dev
-  # config, CLI, logging
-  nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
+  # config, CLI
+  nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
   # recordings: rosbag2 sqlite3 + MCAP compression, images
   libsqlite3-dev libzstd-dev liblz4-dev libpng-dev zlib1g-dev
   # tests and benchmarks

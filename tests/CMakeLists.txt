@@ -93,7 +93,7 @@ set_tests_properties(test_js_interop PROPERTIES FIXTURES_REQUIRED ros_js)
 file(GLOB SYLVA_LEARNING_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/learning/test_*.cpp)
 foreach(t ${SYLVA_LEARNING_TESTS})
   get_filename_component(name ${t} NAME_WE)
-  sylva_add_test(${name} ${t} sylva_learning sylva_io sylva_sim ${TORCH_LIBRARIES} TBB::tbb nlohmann_json::nlohmann_json)
+  sylva_add_test(${name} ${t} sylva_learning sylva_io sylva_sim sylva_odometry ${TORCH_LIBRARIES} TBB::tbb nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src/learning)
   add_dependencies(${name} sylva)  # test_learning_cli runs the binary
 endforeach()
@@ -111,3 +111,8 @@ add_test(NAME viz_js_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/testing/npm_
 set_tests_properties(viz_js_setup PROPERTIES FIXTURES_SETUP viz_js TIMEOUT 300)
 target_compile_definitions(test_viz_browser PRIVATE SYLVA_VIZ_JS_DIR="${SYLVA_VIZ_JS_DIR}")
 set_tests_properties(test_viz_browser PROPERTIES FIXTURES_REQUIRED viz_js)
+
+# Functions that read in one screen (issue 19): none in src/ or apps/ over 100 lines unless a
+# 'long-function:' comment above it says why.
+add_test(NAME function_length COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py --limit 100
+                                      ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/apps)

@@ -12,6 +12,7 @@ configure_file(class_maps.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/class_maps.cpp @ONL
 add_library(sylva_core
   allocator.cpp
   class_map.cpp
+  key_table.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/class_maps.cpp
   classes.cpp
   config.cpp

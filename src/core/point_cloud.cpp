@@ -1,5 +1,7 @@
 #include "sylva/core/point_cloud.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "sylva/core/error.hpp"
@@ -130,6 +132,12 @@ std::optional<Bounds> bounds(const PointCloud& cloud) {
     }
   }
   return b;
+}
+
+std::pair<double, double> scan_time_span(const PointCloud& scan) {
+  if (!scan.has_time()) return {scan.stamp, scan.stamp};
+  const auto [lo, hi] = std::minmax_element(scan.time.begin(), scan.time.end());
+  return {scan.stamp + double(*lo), scan.stamp + double(*hi)};
 }
 
 }  // namespace sylva

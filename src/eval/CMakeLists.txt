@@ -3,4 +3,4 @@
 # out: the pipeline's observers hand frames to these.
 file(GLOB SYLVA_EVAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(sylva_eval ${SYLVA_EVAL_SOURCES})
-target_link_libraries(sylva_eval PUBLIC sylva_core sylva_io sylva_grid sylva_map nlohmann_json::nlohmann_json)
+target_link_libraries(sylva_eval PUBLIC sylva_core sylva_io sylva_grid nlohmann_json::nlohmann_json)

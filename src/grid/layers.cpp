@@ -1,5 +1,7 @@
 #include "sylva/grid/layers.hpp"
 
+#include "sylva/core/log_odds.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -97,7 +99,7 @@ void accumulate_class_log_odds(float* const* L, std::size_t slot, const float* n
   if (total <= 0) return;
   for (int c = 0; c < k; ++c) {
     const double p = std::clamp(double(n[c]) / total, eps, 1.0 - eps);
-    L[c][slot] = float(std::clamp(double(L[c][slot]) + std::log(p / (1.0 - p)), -limit, limit));
+    L[c][slot] = float(std::clamp(double(L[c][slot]) + log_odds(p), -limit, limit));
   }
 }
 

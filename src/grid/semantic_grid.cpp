@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sylva/core/error.hpp"
+#include "sylva/core/log_odds.hpp"
 #include "sylva/grid/layers.hpp"
 
 namespace sylva::grid {
@@ -14,7 +15,7 @@ namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr std::uint32_t kOutside = std::numeric_limits<std::uint32_t>::max();
 constexpr std::uint16_t kNoSemantics = 0xFFFF;
-float logit(double p) { return float(std::log(p / (1.0 - p))); }
+float logit(double p) { return float(log_odds(p)); }
 }  // namespace
 
 void validate(const GridConfig& c) {

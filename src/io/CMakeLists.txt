@@ -5,6 +5,7 @@ add_library(sylva_io
   kitti.cpp
   las.cpp
   pcd.cpp
+  point_fields.cpp
   text.cpp
   ply.cpp
   sequence.cpp

@@ -10,6 +10,8 @@
 // is still its smallest value. The stamp also appears in CloudFile::header.
 #include "sylva/io/pcd.hpp"
 
+#include "sylva/io/point_fields.hpp"
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -412,79 +414,70 @@ void read_compressed(const ByteReader& r, const Header& h, std::vector<Column>& 
 }
 
 // Maps the columns onto PointCloud fields (pcd.hpp); the rest become extras.
+// The values of a ring or label column as uint16; anything else is an error naming the point.
+std::vector<std::uint16_t> to_u16(const Field& f, const std::vector<double>& values, const std::string& src) {
+  std::vector<std::uint16_t> out(values.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i];
+    if (!(v >= 0.0 && v <= 65535.0 && v == std::floor(v)))
+      throw Error("field '" + f.name + "' value " + value_text(v) + " at point " + std::to_string(i) +
+                      " is not an integer in 0..65535",
+                  src);
+    out[i] = static_cast<std::uint16_t>(v);
+  }
+  return out;
+}
+
+// The roles of the columns (io/point_fields.hpp); a field of COUNT > 1 splits into extras.
+std::vector<FieldRole> column_roles(const Header& h, const std::vector<Column>& cols) {
+  std::vector<std::string_view> names;
+  std::vector<bool> integer, float64;
+  for (const Column& c : cols) {
+    const Field& f = h.fields[c.field];
+    names.push_back(f.count == 1 ? std::string_view(f.name) : std::string_view("_"));  // "_" matches no rule
+    integer.push_back(f.type != 'F');
+    float64.push_back(f.type == 'F' && f.size == 8);
+  }
+  return field_roles(names, integer, float64);
+}
+
 PointCloud build_cloud(const Header& h, std::vector<Column>& cols, const std::string& src) {
   const std::size_t n = h.points;
-  std::vector<bool> used(cols.size(), false);
-  auto find = [&](std::string_view name) -> Column* {
-    for (std::size_t c = 0; c < cols.size(); ++c)
-      if (!used[c] && h.fields[cols[c].field].name == name && h.fields[cols[c].field].count == 1) {
-        used[c] = true;
-        return &cols[c];
-      }
-    return nullptr;
-  };
-
+  const std::vector<FieldRole> roles = column_roles(h, cols);
   PointCloud cloud;
-  std::array<Column*, 3> axes{};
-  for (int a = 0; a < 3; ++a) {
-    const std::string name(1, "xyz"[a]);
-    axes[a] = find(name);
-    if (!axes[a]) {
-      for (const Field& f : h.fields)
-        if (f.name == name)
-          throw Error("field '" + name + "' has COUNT " + std::to_string(f.count) + ", expected 1", src);
-      throw Error("PCD has no '" + name + "' field (sylva needs x y z)", src);
-    }
-  }
-  cloud.xyz.resize(n);
-  for (std::size_t i = 0; i < n; ++i) cloud.xyz[i] = {axes[0]->values[i], axes[1]->values[i], axes[2]->values[i]};
-
-  if (Column* c = find("intensity")) cloud.intensity.assign(c->values.begin(), c->values.end());
-
-  // The first time-like field in file order is the time; any later one is an extra.
   cloud.stamp = h.stamp.value_or(0.0);
-  for (std::size_t c = 0; c < cols.size() && !cloud.has_time(); ++c) {
-    const Field& f = h.fields[cols[c].field];
-    if (f.count != 1 || (f.name != "t" && f.name != "time" && f.name != "timestamp")) continue;
-    used[c] = true;
-    const std::vector<double>& v = cols[c].values;
-    cloud.time.resize(n);
-    if (f.name == "t") {  // Ouster: nanoseconds since the scan start
-      for (std::size_t i = 0; i < n; ++i) cloud.time[i] = static_cast<float>(v[i] * 1e-9);
-    } else if (f.name == "time") {
-      for (std::size_t i = 0; i < n; ++i) cloud.time[i] = static_cast<float>(v[i]);
-    } else {  // absolute seconds: keep the float small by subtracting the earliest
-      double t0 = std::numeric_limits<double>::infinity();
-      for (double t : v)
-        if (std::isfinite(t)) t0 = std::min(t0, t);
-      cloud.stamp = std::isfinite(t0) ? t0 : 0.0;
-      for (std::size_t i = 0; i < n; ++i) cloud.time[i] = static_cast<float>(v[i] - cloud.stamp);
-    }
-  }
-
-  auto to_u16 = [&](const char* name, std::vector<std::uint16_t>& out) {
-    Column* c = find(name);
-    if (!c) return;
-    out.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double v = c->values[i];
-      if (!(v >= 0.0 && v <= 65535.0 && v == std::floor(v)))
-        throw Error("field '" + std::string(name) + "' value " + value_text(v) + " at point " + std::to_string(i) +
-                        " is not an integer in 0..65535",
-                    src);
-      out[i] = static_cast<std::uint16_t>(v);
-    }
-  };
-  to_u16("ring", cloud.ring);
-  to_u16("label", cloud.label);
-
+  cloud.xyz.resize(n);
+  std::array<bool, 3> axis{};
   for (std::size_t c = 0; c < cols.size(); ++c) {
-    if (used[c]) continue;
     const Field& f = h.fields[cols[c].field];
+    std::vector<double>& v = cols[c].values;
+    switch (roles[c]) {
+      case FieldRole::X: case FieldRole::Y: case FieldRole::Z: {
+        const int a = int(roles[c]) - int(FieldRole::X);
+        if (axis[std::size_t(a)]) break;
+        axis[std::size_t(a)] = true;
+        for (std::size_t i = 0; i < n; ++i) cloud.xyz[i][a] = v[i];
+        continue;
+      }
+      case FieldRole::Intensity: cloud.intensity.assign(v.begin(), v.end()); continue;
+      case FieldRole::TimeNs: cloud.time.resize(n); for (std::size_t i = 0; i < n; ++i) cloud.time[i] = float(v[i] * 1e-9); continue;
+      case FieldRole::TimeRel: cloud.time.assign(v.begin(), v.end()); continue;
+      case FieldRole::TimeAbs: set_absolute_times(cloud, v, std::nullopt); continue;  // stamp: the earliest
+      case FieldRole::Ring: cloud.ring = to_u16(f, v, src); continue;
+      case FieldRole::Label: cloud.label = to_u16(f, v, src); continue;
+      case FieldRole::Extra: break;
+    }
     std::string name = f.count == 1 ? f.name : f.name + "_" + std::to_string(cols[c].elem);
     if (cloud.extra(name))
       throw Error("field '" + name + "' appears twice (a COUNT > 1 field 'a' splits into a_0, a_1, ...)", src);
-    cloud.extras.push_back({std::move(name), std::move(cols[c].values)});
+    cloud.extras.push_back({std::move(name), std::move(v)});
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (axis[std::size_t(a)]) continue;
+    const std::string name(1, "xyz"[a]);
+    for (const Field& f : h.fields)
+      if (f.name == name) throw Error("field '" + name + "' has COUNT " + std::to_string(f.count) + ", expected 1", src);
+    throw Error("PCD has no '" + name + "' field (sylva needs x y z)", src);
   }
   cloud.check_consistent(src);
   return cloud;

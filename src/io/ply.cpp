@@ -1,5 +1,7 @@
 #include "sylva/io/ply.hpp"
 
+#include "sylva/io/point_fields.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -198,20 +200,41 @@ class BodyReader {
   const std::string& source_;
 };
 
-enum class Target { X, Y, Z, Intensity, TimeNs, TimeRel, TimeAbs, Ring, Label, Extra, Skip };
+// The vertex properties' roles (io/point_fields.hpp); list properties are skipped.
+std::vector<std::optional<FieldRole>> vertex_roles(const std::vector<Property>& props) {
+  std::vector<std::string_view> names;
+  std::vector<bool> integer, float64;
+  for (const auto& p : props) {
+    names.push_back(p.name);
+    integer.push_back(is_integer_type(p.type));
+    float64.push_back(p.type == Type::F64);
+  }
+  const std::vector<FieldRole> roles = field_roles(names, integer, float64);
+  std::vector<std::optional<FieldRole>> out;
+  for (std::size_t k = 0; k < props.size(); ++k) out.push_back(props[k].is_list ? std::nullopt : std::optional(roles[k]));
+  return out;
+}
 
-Target target_of(const Property& p) {
-  if (p.is_list) return Target::Skip;
-  if (p.name == "x") return Target::X;
-  if (p.name == "y") return Target::Y;
-  if (p.name == "z") return Target::Z;
-  if (p.name == "intensity") return Target::Intensity;
-  if (p.name == "t" && is_integer_type(p.type)) return Target::TimeNs;
-  if (p.name == "time") return Target::TimeRel;
-  if (p.name == "timestamp") return Target::TimeAbs;
-  if (p.name == "ring") return Target::Ring;
-  if (p.name == "label") return Target::Label;
-  return Target::Extra;
+// Arrays for the fields the roles name; extra_columns[k]: property k's extra values.
+void allocate_fields(PointCloud& c, const std::vector<Property>& props, const std::vector<std::optional<FieldRole>>& roles,
+                     std::size_t n, std::vector<std::vector<double>*>& extra_columns) {
+  c.xyz.assign(n, Eigen::Vector3d::Zero());
+  for (std::size_t k = 0; k < props.size(); ++k) {
+    if (!roles[k]) continue;
+    switch (*roles[k]) {
+      case FieldRole::Intensity: c.intensity.assign(n, 0.0f); break;
+      case FieldRole::TimeNs:
+      case FieldRole::TimeRel:
+      case FieldRole::TimeAbs: c.time.assign(n, 0.0f); break;
+      case FieldRole::Ring: c.ring.assign(n, 0); break;
+      case FieldRole::Label: c.label.assign(n, 0); break;
+      case FieldRole::Extra: c.extras.push_back({props[k].name, std::vector<double>(n, 0.0)}); break;
+      default: break;
+    }
+  }
+  extra_columns.assign(props.size(), nullptr);
+  for (std::size_t k = 0, ex = 0; k < props.size(); ++k)
+    if (roles[k] == FieldRole::Extra) extra_columns[k] = &c.extras[ex++].values;
 }
 
 const char* format_name(PlyFormat f) {
@@ -224,6 +247,40 @@ const char* format_name(PlyFormat f) {
 }
 
 }  // namespace
+
+// The vertex element's values into the cloud's fields by role.
+void read_vertices(BodyReader& body, const Element& e, const std::vector<std::optional<FieldRole>>& roles, const Header& h,
+                   PointCloud& c) {
+  const std::size_t n = e.count;
+  std::vector<std::vector<double>*> extra_columns;
+  allocate_fields(c, e.props, roles, n, extra_columns);
+  std::vector<double> abs_time;  // absolute "timestamp" values, made relative at the end
+  if (std::find(roles.begin(), roles.end(), FieldRole::TimeAbs) != roles.end()) abs_time.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < e.props.size(); ++k) {
+      const Property& p = e.props[k];
+      if (!roles[k]) {
+        body.skip_list(p);
+        continue;
+      }
+      const double v = body.next(p.type);
+      switch (*roles[k]) {
+        case FieldRole::X: c.xyz[i].x() = v; break;
+        case FieldRole::Y: c.xyz[i].y() = v; break;
+        case FieldRole::Z: c.xyz[i].z() = v; break;
+        case FieldRole::Intensity: c.intensity[i] = static_cast<float>(v); break;
+        case FieldRole::TimeNs: c.time[i] = static_cast<float>(v * 1e-9); break;
+        case FieldRole::TimeRel: c.time[i] = static_cast<float>(v); break;
+        case FieldRole::TimeAbs: abs_time[i] = v; break;
+        case FieldRole::Ring: c.ring[i] = to_u16(v); break;
+        case FieldRole::Label: c.label[i] = to_u16(v); break;
+        case FieldRole::Extra: (*extra_columns[k])[i] = v; break;
+      }
+    }
+  }
+  if (!abs_time.empty()) set_absolute_times(c, abs_time, h.has_stamp ? std::optional(h.stamp) : std::nullopt);
+  else if (h.has_stamp) c.stamp = h.stamp;
+}
 
 CloudFile read_ply_memory(std::string_view data, const std::string& source) {
   const Header h = parse_header(data, source);
@@ -244,18 +301,12 @@ CloudFile read_ply_memory(std::string_view data, const std::string& source) {
     }
     if (found_vertex) throw Error("PLY file has two vertex elements", source);
     found_vertex = true;
-    std::vector<Target> targets;
-    bool has_x = false, has_y = false, has_z = false, has_list = false;
+    const std::vector<std::optional<FieldRole>> roles = vertex_roles(e.props);
+    bool has_list = false;
     std::size_t stride = 0;
-    for (const auto& p : e.props) {
-      targets.push_back(target_of(p));
-      has_x |= targets.back() == Target::X;
-      has_y |= targets.back() == Target::Y;
-      has_z |= targets.back() == Target::Z;
-      has_list |= p.is_list;
-      stride += type_size(p.type);
-    }
-    if (!has_x || !has_y || !has_z) throw Error("PLY vertex element lacks x, y or z", source);
+    for (const auto& p : e.props) has_list |= p.is_list, stride += type_size(p.type);
+    for (FieldRole axis : {FieldRole::X, FieldRole::Y, FieldRole::Z})
+      if (std::find(roles.begin(), roles.end(), axis) == roles.end()) throw Error("PLY vertex element lacks x, y or z", source);
     // A lying count is caught before allocating count-sized arrays.
     if (!body.ascii() && !has_list && e.count > body.remaining() / std::max<std::size_t>(stride, 1))
       throw Error("PLY header says " + std::to_string(e.count) + " vertices of " + std::to_string(stride) +
@@ -263,65 +314,7 @@ CloudFile read_ply_memory(std::string_view data, const std::string& source) {
                   source);
     if (body.ascii() && e.count > body.remaining() / 2)
       throw Error("PLY header says " + std::to_string(e.count) + " vertices, more than the file can hold", source);
-
-    PointCloud& c = f.cloud;
-    const std::size_t n = e.count;
-    c.xyz.assign(n, Eigen::Vector3d::Zero());
-    std::vector<std::vector<double>*> extra_columns(e.props.size(), nullptr);
-    bool time_abs = false;
-    for (std::size_t k = 0; k < e.props.size(); ++k) {
-      switch (targets[k]) {
-        case Target::Intensity: c.intensity.assign(n, 0.0f); break;
-        case Target::TimeNs:
-        case Target::TimeRel:
-        case Target::TimeAbs:
-          if (c.has_time()) throw Error("PLY vertex has two time properties", source);
-          c.time.assign(n, 0.0f);
-          break;
-        case Target::Ring: c.ring.assign(n, 0); break;
-        case Target::Label: c.label.assign(n, 0); break;
-        case Target::Extra: c.extras.push_back({e.props[k].name, std::vector<double>(n, 0.0)}); break;
-        default: break;
-      }
-    }
-    for (std::size_t k = 0, ex = 0; k < e.props.size(); ++k)
-      if (targets[k] == Target::Extra) extra_columns[k] = &c.extras[ex++].values;
-
-    std::vector<double> abs_time;  // absolute "timestamp" values, made relative at the end
-    if (std::find(targets.begin(), targets.end(), Target::TimeAbs) != targets.end()) {
-      abs_time.assign(n, 0.0);
-      time_abs = true;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      for (std::size_t k = 0; k < e.props.size(); ++k) {
-        const Property& p = e.props[k];
-        if (p.is_list) {
-          body.skip_list(p);
-          continue;
-        }
-        const double v = body.next(p.type);
-        switch (targets[k]) {
-          case Target::X: c.xyz[i].x() = v; break;
-          case Target::Y: c.xyz[i].y() = v; break;
-          case Target::Z: c.xyz[i].z() = v; break;
-          case Target::Intensity: c.intensity[i] = static_cast<float>(v); break;
-          case Target::TimeNs: c.time[i] = static_cast<float>(v * 1e-9); break;
-          case Target::TimeRel: c.time[i] = static_cast<float>(v); break;
-          case Target::TimeAbs: abs_time[i] = v; break;
-          case Target::Ring: c.ring[i] = to_u16(v); break;
-          case Target::Label: c.label[i] = to_u16(v); break;
-          case Target::Extra: (*extra_columns[k])[i] = v; break;
-          case Target::Skip: break;
-        }
-      }
-    }
-    if (time_abs && n > 0) {
-      const double t0 = h.has_stamp ? h.stamp : *std::min_element(abs_time.begin(), abs_time.end());
-      c.stamp = t0;
-      for (std::size_t i = 0; i < n; ++i) c.time[i] = static_cast<float>(abs_time[i] - t0);
-    } else if (h.has_stamp) {
-      c.stamp = h.stamp;
-    }
+    read_vertices(body, e, roles, h, f.cloud);
   }
   if (!found_vertex) throw Error("PLY file has no vertex element", source);
   return f;

@@ -1,5 +1,7 @@
 #include "sylva/io/trajectory.hpp"
 
+#include <algorithm>
+
 #include <cstdio>
 #include <sstream>
 
@@ -128,6 +130,17 @@ double path_length(const Trajectory& traj) {
   for (std::size_t i = 1; i < traj.size(); ++i)
     len += (traj.poses[i].translation() - traj.poses[i - 1].translation()).norm();
   return len;
+}
+
+SE3 pose_at(const Trajectory& traj, double t) {
+  const std::vector<double>& stamps = traj.stamps;
+  if (stamps.empty() || stamps.size() != traj.poses.size()) throw Error("pose_at needs a non-empty trajectory");
+  const auto it = std::lower_bound(stamps.begin(), stamps.end(), t);
+  if (it == stamps.begin()) return traj.poses.front();
+  if (it == stamps.end()) return traj.poses.back();
+  const std::size_t j = std::size_t(it - stamps.begin());
+  const double span = stamps[j] - stamps[j - 1];
+  return span > 0.0 ? interpolate(traj.poses[j - 1], traj.poses[j], (t - stamps[j - 1]) / span) : traj.poses[j];
 }
 
 }  // namespace sylva::io

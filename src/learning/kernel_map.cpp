@@ -12,7 +12,7 @@ void make_level(const std::vector<int>& coords, Level& level, std::vector<std::i
   if (row_of_input) row_of_input->resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const int* c = &coords[3 * i];
-    const std::int32_t row = level.table.insert(pack_coord(c[0], c[1], c[2]), level.size());
+    const std::int32_t row = level.table.insert(pack_key(c[0], c[1], c[2]), level.size());
     if (row == level.size()) level.coords.insert(level.coords.end(), c, c + 3);
     if (row_of_input) (*row_of_input)[i] = row;
   }
@@ -38,7 +38,7 @@ void submanifold_map(const Level& level, KernelMap& m) {
       std::int32_t* row = &m.nbr[std::size_t(o) * 27];
       std::uint64_t keys[13];
       for (int k = 0; k < 13; ++k) {  // issue the 13 cache misses together, then probe
-        keys[k] = pack_coord(c[0] + k / 9 - 1, c[1] + (k / 3) % 3 - 1, c[2] + k % 3 - 1);
+        keys[k] = pack_key(c[0] + k / 9 - 1, c[1] + (k / 3) % 3 - 1, c[2] + k % 3 - 1);
         level.table.prefetch(keys[k]);
       }
       for (int k = 0; k < 13; ++k) {

@@ -9,7 +9,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "sylva/learning/coord_hash.hpp"
+#include "sylva/core/key_table.hpp"
+#include "sylva/core/voxel_key.hpp"
 
 namespace sylva::learning {
 
@@ -22,7 +23,7 @@ struct KernelMap {
 // Voxel coordinates at one scale (units of that scale's voxel), with their hash.
 struct Level {
   std::vector<int> coords;  // x y z per row
-  CoordHash table;
+  KeyTable table;
   int size() const { return int(coords.size() / 3); }
 };
 

@@ -2,14 +2,15 @@
 
 #include <cmath>
 
-#include "sylva/learning/coord_hash.hpp"
+#include "sylva/core/key_table.hpp"
+#include "sylva/core/voxel_key.hpp"
 
 namespace sylva::learning {
 
 LabelIndex::LabelIndex(const PointCloud& labelled_world, double max_distance)
     : cloud_(&labelled_world), max_distance_(max_distance), cell_(max_distance) {
   // Bucket the points by cell (one bucket per cell: a CSR layout).
-  CoordHash table(labelled_world.size() / 4);
+  KeyTable table(labelled_world.size() / 4);
   std::vector<std::int32_t> cell_of(labelled_world.size());
   std::vector<int> counts;
   for (std::size_t i = 0; i < labelled_world.size(); ++i) {
@@ -27,24 +28,20 @@ LabelIndex::LabelIndex(const PointCloud& labelled_world, double max_distance)
   table_ = std::move(table);
 }
 
-std::uint64_t LabelIndex::key(const Eigen::Vector3d& p) const {
-  return pack_coord(int(std::floor(p.x() / cell_)), int(std::floor(p.y() / cell_)), int(std::floor(p.z() / cell_)));
-}
+std::uint64_t LabelIndex::key(const Eigen::Vector3d& p) const { return pack_key(voxel_key(p, 1.0 / cell_)); }
 
 std::uint16_t LabelIndex::label_at(const Eigen::Vector3d& p) const {
-  const int cx = int(std::floor(p.x() / cell_)), cy = int(std::floor(p.y() / cell_)), cz = int(std::floor(p.z() / cell_));
+  const VoxelKey c = voxel_key(p, 1.0 / cell_);
   double best = max_distance_ * max_distance_;
   int best_i = -1;
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) {
-        const int c = table_.find(pack_coord(cx + dx, cy + dy, cz + dz));
-        if (c < 0) continue;
-        for (int j = start_[c]; j < start_[c + 1]; ++j) {
-          const double d = (cloud_->xyz[members_[j]] - p).squaredNorm();
-          if (d <= best) best = d, best_i = members_[j];
-        }
-      }
+  for (const auto& d : kNeighbourhood27) {
+    const int cell = table_.find(pack_key(c.x() + d[0], c.y() + d[1], c.z() + d[2]));
+    if (cell < 0) continue;
+    for (int j = start_[cell]; j < start_[cell + 1]; ++j) {
+      const double d2 = (cloud_->xyz[members_[j]] - p).squaredNorm();
+      if (d2 <= best) best = d2, best_i = members_[j];
+    }
+  }
   return best_i < 0 ? 0 : cloud_->label[best_i];
 }
 

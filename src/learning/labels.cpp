@@ -1,7 +1,6 @@
 #include "sylva/learning/labels.hpp"
 
 #include "sylva/core/classes.hpp"
-#include "sylva/map/traversability.hpp"
 
 namespace sylva::learning {
 
@@ -20,11 +19,6 @@ std::uint8_t label4_from_sylva(std::uint16_t c) {
     case SemanticClass::Canopy: return kCanopy;
     default: return kIgnore;
   }
-}
-
-std::optional<float> traversability_target(std::uint16_t c) {
-  if (const auto s = map::class_score(c)) return float(*s);
-  return std::nullopt;
 }
 
 std::uint8_t label4_from_kitti(std::uint16_t id, double height, double canopy_height) {

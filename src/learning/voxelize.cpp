@@ -7,7 +7,8 @@
 #include <tbb/parallel_for.h>
 
 #include "sylva/core/classes.hpp"
-#include "sylva/learning/coord_hash.hpp"
+#include "sylva/core/key_table.hpp"
+#include "sylva/core/voxel_key.hpp"
 #include "sylva/learning/labels.hpp"
 
 namespace sylva::learning {
@@ -24,7 +25,7 @@ void voxelize(const std::vector<Eigen::Vector3f>& points, const std::uint16_t* l
       const Eigen::Vector3f& p = points[i];
       const float d = p.norm();
       v.keys[i] = d >= cfg.min_range && d <= cfg.max_range
-                      ? pack_coord(int(std::floor(p.x() * inv)), int(std::floor(p.y() * inv)), int(std::floor(p.z() * inv)))
+                      ? pack_key(int(std::floor(p.x() * inv)), int(std::floor(p.y() * inv)), int(std::floor(p.z() * inv)))
                       : kOut;
     }
   });

@@ -69,7 +69,7 @@ std::vector<OccupiedVoxel> VdbMap::occupied_voxels() const {
     v.center = center(v.key);
     v.p_occupancy = float(probability(double(*it) / kLogOddsScale));
     float l = 0.0f;
-    if (trav.probeValue(c, l)) v.p_traversability = float(probability(double(l)));
+    if (trav.probeValue(c, l)) v.p_traversability = float(probability(double(l))), v.scored = true;
     out.push_back(v);
   }
   return out;

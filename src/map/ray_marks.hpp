@@ -12,6 +12,8 @@
 
 #include <Eigen/Core>
 
+#include "sylva/core/voxel_key.hpp"
+
 namespace sylva::map::detail {
 
 // One 8x8x8 block of free marks, one cache line; bit (y & 7) * 8 + (z & 7) of word x & 7 is the
@@ -83,8 +85,8 @@ class BlockMarks {
   std::uint32_t ny_ = 0, nz_ = 0;
 };
 
-// Voxel key of a coordinate as OctoMap computes it: floor(c * (1 / resolution)) in double.
-inline int voxel_key(double c, double inv_resolution) { return int(std::floor(inv_resolution * c)); }
+// Voxel key of a coordinate as OctoMap computes it (core/voxel_key.hpp).
+using sylva::voxel_coordinate;
 
 // The DDA state of one ray at its origin's voxel, keys relative to the blocks' base. Shared by
 // the scalar and the SIMD walks (ray_batch.hpp), so that both take the same steps.
@@ -98,8 +100,8 @@ struct RayStart {
 // both maps carve the same voxels (D4.4 §4.2).
 inline bool ray_start(const Eigen::Vector3i& base, const float o[3], const float e[3], const int ko[3],
                       double resolution, double inv_resolution, RayStart& r) {
-  const int ke[3] = {voxel_key(e[0], inv_resolution), voxel_key(e[1], inv_resolution),
-                     voxel_key(e[2], inv_resolution)};
+  const int ke[3] = {voxel_coordinate(e[0], inv_resolution), voxel_coordinate(e[1], inv_resolution),
+                     voxel_coordinate(e[2], inv_resolution)};
   if (ke[0] == ko[0] && ke[1] == ko[1] && ke[2] == ko[2]) return false;
   float d[3] = {e[0] - o[0], e[1] - o[1], e[2] - o[2]};
   r.length = double(float(std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]))));

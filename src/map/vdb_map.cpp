@@ -42,13 +42,13 @@ VdbMap::VdbMap(const MapConfig& config) : config_(config), grids_(std::make_uniq
   if (!(config.prob_hit > 0.5 && config.prob_hit < 1.0 && config.prob_miss > 0.0 && config.prob_miss < 0.5))
     throw Error("map needs 0.5 < prob_hit < 1 and 0 < prob_miss < 0.5", "prob_hit/prob_miss");
   if (!(config.clamp_min > 0.0 && config.clamp_min < 0.5 && config.clamp_max > 0.5 && config.clamp_max < 1.0) ||
-      std::abs(logodds(config.clamp_min)) * kLogOddsScale > 32000 ||
-      std::abs(logodds(config.clamp_max)) * kLogOddsScale > 32000)
+      std::abs(log_odds(config.clamp_min)) * kLogOddsScale > 32000 ||
+      std::abs(log_odds(config.clamp_max)) * kLogOddsScale > 32000)
     throw Error("map clamps must lie in (0, 0.5) and (0.5, 1) with |log-odds| < 15.6", "clamp_min/clamp_max");
-  hit_ = to_fixed(logodds(config.prob_hit));
-  miss_ = to_fixed(logodds(config.prob_miss));
-  lo_ = to_fixed(logodds(config.clamp_min));
-  hi_ = to_fixed(logodds(config.clamp_max));
+  hit_ = to_fixed(log_odds(config.prob_hit));
+  miss_ = to_fixed(log_odds(config.prob_miss));
+  lo_ = to_fixed(log_odds(config.clamp_min));
+  hi_ = to_fixed(log_odds(config.clamp_max));
   *grids_ = make_grids(config.voxel_size);
 }
 
@@ -56,14 +56,9 @@ VdbMap::~VdbMap() = default;
 VdbMap::VdbMap(VdbMap&&) noexcept = default;
 VdbMap& VdbMap::operator=(VdbMap&&) noexcept = default;
 
-Eigen::Vector3i VdbMap::key(const Eigen::Vector3d& p) const {
-  const double inv = 1.0 / config_.voxel_size;
-  return {detail::voxel_key(p.x(), inv), detail::voxel_key(p.y(), inv), detail::voxel_key(p.z(), inv)};
-}
+Eigen::Vector3i VdbMap::key(const Eigen::Vector3d& p) const { return voxel_key(p, 1.0 / config_.voxel_size); }
 
-Eigen::Vector3d VdbMap::center(const Eigen::Vector3i& k) const {
-  return (k.cast<double>() + Eigen::Vector3d::Constant(0.5)) * config_.voxel_size;
-}
+Eigen::Vector3d VdbMap::center(const Eigen::Vector3i& k) const { return voxel_center(k, config_.voxel_size); }
 
 namespace {
 
@@ -145,7 +140,7 @@ std::size_t prepare_rays(const std::vector<Eigen::Vector3d>& points, const MapCo
             for (int a = 0; a < 3; ++a) e[a] = o[a] + d[a] * max_range_f;
           }
           for (int a = 0; a < 3; ++a) {
-            const int k = detail::voxel_key(e[a], f.inv);
+            const int k = voxel_coordinate(e[a], f.inv);
             b.lo[a] = std::min(b.lo[a], k);
             b.hi[a] = std::max(b.hi[a], k);
           }
@@ -180,9 +175,9 @@ std::size_t cast_rays(const ScanFrame& f, std::uint64_t scan, VdbMap::Scratch& s
       if (detail::ray_start(f.base, f.o, s.ends[i].data(), f.ko, f.res, f.inv, ray)) batch.push(ray);
       s.hits[i] = ~std::uint64_t(0);
       if (!s.is_hit[i]) continue;
-      const int x = detail::voxel_key(s.ends[i][0], f.inv) - f.base.x(),
-                y = detail::voxel_key(s.ends[i][1], f.inv) - f.base.y(),
-                z = detail::voxel_key(s.ends[i][2], f.inv) - f.base.z();
+      const int x = voxel_coordinate(s.ends[i][0], f.inv) - f.base.x(),
+                y = voxel_coordinate(s.ends[i][1], f.inv) - f.base.y(),
+                z = voxel_coordinate(s.ends[i][2], f.inv) - f.base.z();
       const std::uint64_t b = m.block_index(x, y, z);
       const std::uint64_t off = std::uint64_t(((x & 7) << 6) | ((y & 7) << 3) | (z & 7));
       s.hits[i] = (((b << 9) | off) << 24) | i;
@@ -262,7 +257,7 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
   ScanFrame f;
   f.res = config_.voxel_size;
   f.inv = 1.0 / f.res;
-  for (int a = 0; a < 3; ++a) f.o[a] = float(origin[a]), f.ko[a] = detail::voxel_key(f.o[a], f.inv);
+  for (int a = 0; a < 3; ++a) f.o[a] = float(origin[a]), f.ko[a] = voxel_coordinate(f.o[a], f.inv);
   stats.points = prepare_rays(points, config_, f, s);
   const std::uint64_t scan = ++s.scan;
   stats.ray_steps = cast_rays(f, scan, s);

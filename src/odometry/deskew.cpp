@@ -195,4 +195,17 @@ PointCloud redeskew(const PointCloud& scan_B, const SE3& T_start, double t_start
   return out;
 }
 
+WorldScan world_scan(const PointCloud& scan_L, const SE3& T_base_lidar, const SE3& T_start, const SE3& T_end,
+                     double min_range) {
+  const auto [t_start, t_end] = scan_time_span(scan_L);
+  const PointCloud d = redeskew(transformed(scan_L, T_base_lidar), T_start, t_start, T_end, t_end, min_range,
+                                std::numeric_limits<double>::infinity(), T_base_lidar.translation());
+  WorldScan w;
+  w.points.resize(d.size());
+  for (std::size_t i = 0; i < d.size(); ++i) w.points[i] = T_end * d.xyz[i];
+  w.labels = d.label;
+  w.origin = T_end * T_base_lidar.translation();
+  return w;
+}
+
 }  // namespace sylva::odometry

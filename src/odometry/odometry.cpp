@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sylva/core/error.hpp"
+#include "sylva/odometry/deskew.hpp"
 #include "sylva/odometry/preprocessing.hpp"
 
 namespace sylva::odometry {
@@ -48,7 +50,11 @@ LidarInertialOdometry::LidarInertialOdometry(const OdometryConfig& config, const
       T_base_lidar_(T_base_lidar),
       T_base_imu_(T_base_imu),
       map_(config.voxel_size, config.max_range, config.max_points_per_voxel),
-      adaptive_(config.initial_threshold, config.min_motion_th, config.max_range, config.min_threshold) {}
+      adaptive_(config.initial_threshold, config.min_motion_th, config.max_range, config.min_threshold),
+      integrate_samples_(config.imu_integration == "samples") {
+  if (config.imu_integration != "samples" && config.imu_integration != "average")
+    throw Error("odometry imu_integration must be samples or average", config.imu_integration);
+}
 
 void LidarInertialOdometry::initialise(double t_end) {
   // Standstill initialisation: gravity direction (roll, pitch) and gyro bias from the
@@ -139,7 +145,7 @@ LidarInertialOdometry::Prediction LidarInertialOdometry::predict(double t_end) c
     if (p.avg.valid && p.avg.max_gap_s <= config_.max_imu_gap_s) {
       p.imu_used = true;
       const Eigen::Vector3d v0_B = T_prev.so3().inverse() * velocity_N_;
-      p.model = config_.imu_integration == "samples"
+      p.model = integrate_samples_
                     ? make_motion_model_from_samples(samples, t_prev, t_end, T_base_imu_, gyro_bias_, v0_B,
                                                      T_prev.so3(), config_.gravity)
                     : make_motion_model(p.avg, v0_B, T_prev.so3(), config_.gravity);

@@ -1,17 +1,15 @@
 // Range filter and voxel downsampling (KISS-ICP preprocessing).
 #include "sylva/odometry/preprocessing.hpp"
 
+#include "sylva/core/key_table.hpp"
+#include "sylva/core/voxel_key.hpp"
+
 #include <cmath>
-#include <unordered_set>
 
 #include "sylva/odometry/voxel_hash_map.hpp"
 
 namespace sylva::odometry {
 
-Eigen::Vector3i voxel_of(const Eigen::Vector3d& p, double voxel_size) {
-  return Eigen::Vector3i(int(std::floor(p.x() / voxel_size)), int(std::floor(p.y() / voxel_size)),
-                         int(std::floor(p.z() / voxel_size)));
-}
 
 std::vector<std::size_t> range_filter_indices(const std::vector<Eigen::Vector3d>& points, double min_range,
                                               double max_range) {
@@ -33,12 +31,14 @@ std::vector<Eigen::Vector3d> range_filter(const std::vector<Eigen::Vector3d>& po
 }
 
 std::vector<Eigen::Vector3d> voxel_downsample(const std::vector<Eigen::Vector3d>& points, double voxel_size) {
-  std::unordered_set<Eigen::Vector3i, VoxelKeyHash> seen;
-  seen.reserve(points.size());
+  KeyTable seen(points.size() / 4);
   std::vector<Eigen::Vector3d> out;
   out.reserve(points.size() / 4 + 1);
-  for (const auto& p : points)
-    if (seen.insert(voxel_of(p, voxel_size)).second) out.push_back(p);
+  const double inv = 1.0 / voxel_size;
+  for (const auto& p : points) {
+    const std::int32_t next = std::int32_t(seen.size());
+    if (seen.insert(pack_key(voxel_key(p, inv)), next) == next) out.push_back(p);  // first point of its voxel
+  }
   return out;
 }
 

@@ -11,19 +11,20 @@ namespace sylva::odometry {
 
 VoxelHashMap::VoxelHashMap(double voxel_size, double max_distance, int max_points_per_voxel)
     : voxel_size_(voxel_size),
+      inv_voxel_size_(1.0 / voxel_size),
       max_distance_(max_distance),
       max_points_per_voxel_(max_points_per_voxel),
       cap_(std::size_t(std::clamp(max_points_per_voxel, 1, 65535))) {
   const double spacing = voxel_size / std::sqrt(double(std::max(1, max_points_per_voxel)));
   min_sq_spacing_ = spacing * spacing;
-  rebuild_table(0);
+  rebuild_table();
 }
 
 void VoxelHashMap::clear() {
   keys_.clear();
   counts_.clear();
   points_.clear();
-  rebuild_table(0);
+  rebuild_table();
 }
 
 std::size_t VoxelHashMap::num_points() const {
@@ -32,38 +33,19 @@ std::size_t VoxelHashMap::num_points() const {
   return n;
 }
 
-void VoxelHashMap::rebuild_table(std::size_t min_capacity) {
-  std::size_t size = 1024;
-  while (size < 2 * std::max(min_capacity, keys_.size())) size *= 2;
-  table_.assign(size, Slot{});
-  const std::size_t mask = size - 1;
-  for (std::size_t v = 0; v < keys_.size(); ++v) {
-    std::size_t i = VoxelKeyHash{}(keys_[v]) & mask;
-    while (table_[i].voxel >= 0) i = (i + 1) & mask;
-    table_[i] = Slot{keys_[v], std::int32_t(v)};
-  }
+void VoxelHashMap::rebuild_table() {
+  table_.reset(keys_.size());
+  for (std::size_t v = 0; v < keys_.size(); ++v) table_.insert(pack_key(keys_[v]), std::int32_t(v));
 }
 
-std::int32_t VoxelHashMap::find(const Eigen::Vector3i& key) const {
-  const std::size_t mask = table_.size() - 1;
-  for (std::size_t i = VoxelKeyHash{}(key) & mask;; i = (i + 1) & mask) {
-    const Slot& s = table_[i];
-    if (s.voxel < 0) return -1;
-    if (s.key == key) return s.voxel;
+std::int32_t VoxelHashMap::find_or_add(const VoxelKey& key) {
+  const std::int32_t next = std::int32_t(keys_.size());
+  const std::int32_t v = table_.insert(pack_key(key), next);
+  if (v == next) {
+    keys_.push_back(key);
+    counts_.push_back(0);
+    points_.resize(points_.size() + cap_);
   }
-}
-
-std::int32_t VoxelHashMap::find_or_add(const Eigen::Vector3i& key) {
-  if (const std::int32_t v = find(key); v >= 0) return v;
-  if (2 * (keys_.size() + 1) > table_.size()) rebuild_table(keys_.size() + 1);
-  const std::int32_t v = std::int32_t(keys_.size());
-  keys_.push_back(key);
-  counts_.push_back(0);
-  points_.resize(points_.size() + cap_);
-  const std::size_t mask = table_.size() - 1;
-  std::size_t i = VoxelKeyHash{}(key) & mask;
-  while (table_[i].voxel >= 0) i = (i + 1) & mask;
-  table_[i] = Slot{key, v};
   return v;
 }
 
@@ -76,7 +58,7 @@ void VoxelHashMap::update(const std::vector<Eigen::Vector3d>& points, const SE3&
 
 void VoxelHashMap::add_points(const std::vector<Eigen::Vector3d>& points) {
   for (const auto& p : points) {
-    const std::int32_t v = find_or_add(voxel_of(p, voxel_size_));
+    const std::int32_t v = find_or_add(voxel_key(p, inv_voxel_size_));
     std::uint16_t& n = counts_[v];
     if (n >= cap_) continue;
     const Eigen::Vector3d* block = &points_[std::size_t(v) * cap_];
@@ -103,7 +85,7 @@ void VoxelHashMap::remove_far(const Eigen::Vector3d& origin) {
   keys_.resize(kept);
   counts_.resize(kept);
   points_.resize(kept * cap_);
-  rebuild_table(kept);
+  rebuild_table();
 }
 
 std::vector<Eigen::Vector3d> VoxelHashMap::point_cloud() const {
@@ -116,36 +98,30 @@ std::vector<Eigen::Vector3d> VoxelHashMap::point_cloud() const {
 }
 
 std::pair<Eigen::Vector3d, double> VoxelHashMap::closest_neighbor(const Eigen::Vector3d& q, double max_distance) const {
-  const Eigen::Vector3i c = voxel_of(q, voxel_size_);
+  const VoxelKey c = voxel_key(q, inv_voxel_size_);
   Eigen::Vector3d best = Eigen::Vector3d::Zero();
   double best_d2 = max_distance * max_distance;
   bool found = false;
   // The query's own voxel first, then the 26 around it; a neighbour whose cube is farther
   // than the best point so far cannot hold a closer one and is skipped before its lookup.
   // Same answer as scanning all 27, a fraction of the work once a close point is found.
-  const Eigen::Vector3d lo = c.cast<double>() * voxel_size_;  // corner of the query's voxel
+  const Eigen::Vector3d lo = voxel_corner(c, voxel_size_);
   const Eigen::Vector3d below = q - lo, above = lo + Eigen::Vector3d::Constant(voxel_size_) - q;
-  auto visit = [&](int dx, int dy, int dz) {
-    const int d[3] = {dx, dy, dz};
+  for (const auto& d : kNeighbourhood27) {
     double box2 = 0.0;
     for (int a = 0; a < 3; ++a) {
       const double gap = d[a] < 0 ? below[a] : d[a] > 0 ? above[a] : 0.0;
       box2 += gap * gap;
     }
-    if (box2 >= best_d2) return;
-    const std::int32_t v = find(Eigen::Vector3i(c.x() + dx, c.y() + dy, c.z() + dz));
-    if (v < 0) return;
+    if (box2 >= best_d2) continue;
+    const std::int32_t v = find(VoxelKey(c.x() + d[0], c.y() + d[1], c.z() + d[2]));
+    if (v < 0) continue;
     const Eigen::Vector3d* block = &points_[std::size_t(v) * cap_];
     for (std::uint16_t k = 0; k < counts_[v]; ++k) {
       const double d2 = (block[k] - q).squaredNorm();
       if (d2 < best_d2) best_d2 = d2, best = block[k], found = true;
     }
-  };
-  visit(0, 0, 0);
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz)
-        if (dx || dy || dz) visit(dx, dy, dz);
+  }
   return {best, found ? std::sqrt(best_d2) : std::numeric_limits<double>::infinity()};
 }
 

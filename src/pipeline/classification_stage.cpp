@@ -3,6 +3,7 @@
 #include <chrono>
 #include <limits>
 
+#include "sylva/core/classes.hpp"
 #include "sylva/core/error.hpp"
 #include "sylva/learning/labels.hpp"
 
@@ -27,7 +28,7 @@ void ClassificationStage::process(Frame& f) {
   } else if (f.cloud.has_label()) {
     f.scores.assign(f.cloud.size(), std::numeric_limits<float>::quiet_NaN());
     for (std::size_t i = 0; i < f.cloud.size(); ++i)
-      if (const auto t = learning::traversability_target(f.cloud.label[i])) f.scores[i] = *t;
+      if (const auto t = traversability_target(f.cloud.label[i])) f.scores[i] = *t;
   } else if (labels_required_) {
     throw Error("--scores labels needs per-point labels (a simulated sequence)");
   }

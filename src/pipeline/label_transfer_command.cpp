@@ -5,7 +5,7 @@
 #include "sylva/core/file_util.hpp"
 #include "sylva/io/cloud_io.hpp"
 #include "sylva/learning/label_transfer.hpp"
-#include "sylva/map/scan_input.hpp"
+#include "sylva/odometry/deskew.hpp"
 #include "sylva/pipeline/observers.hpp"
 #include "sylva/pipeline/odometry_stage.hpp"
 #include "sylva/pipeline/runner.hpp"
@@ -58,7 +58,7 @@ json run_label_transfer(const LabelTransferRequest& r, const SystemCallbacks& cb
   std::size_t done = 0;
   FrameCallback transfer([&](const Frame& f) {
     // Every point kept, in scan order (D4.4 §3 re-deskew to the world frame).
-    const map::WorldScan w = map::world_scan(f.scan, s.T_base_lidar, f.T_start, f.T_end, 0.0);
+    const odometry::WorldScan w = odometry::world_scan(f.scan, s.T_base_lidar, f.T_start, f.T_end, 0.0);
     const std::vector<std::uint16_t> labels = index.transfer(w.points);
     char name[32];
     std::snprintf(name, sizeof name, "%06zu.bin", f.index);

@@ -23,14 +23,7 @@ void MapStage::process(Frame& f) {
   f.world = world_points(f, T_base_lidar_);
   f.origin = (f.T_end * T_base_lidar_).translation();
   // D4.4 eq. (17): each score fused as the logit of its clamped value; NaN: no score, not fused.
-  std::vector<float> logits;
-  if (!f.scores.empty()) {
-    logits.resize(f.scores.size());
-    for (std::size_t i = 0; i < logits.size(); ++i)
-      logits[i] = std::isfinite(f.scores[i]) ? map::score_logit(f.scores[i], map_.config().score_clamp)
-                                             : std::numeric_limits<float>::quiet_NaN();
-  }
-  map_.integrate(f.world, f.origin, logits);
+  map_.integrate(f.world, f.origin, map::score_logits(f.scores, map_.config().score_clamp));
   points_ += f.cloud.size();
   if (++integrated_ % 1000 == 0) f.map_memory_mb = map_.memory_mb();
   f.ms[std::size_t(StageId::Mapping)] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -9,7 +9,7 @@
 #include "sylva/eval/timing.hpp"
 #include "sylva/eval/trajectory_metrics.hpp"
 #include "sylva/learning/labels.hpp"
-#include "sylva/map/scan_input.hpp"
+#include "sylva/odometry/deskew.hpp"
 
 namespace sylva::pipeline {
 using nlohmann::json;
@@ -76,7 +76,7 @@ void ClassificationEvaluator::observe(const Frame& f) {
   for (std::size_t i = 0; i < c.size(); ++i) {
     if (!std::isfinite(f.scores[i])) continue;  // outside the network's range gate
     truth[i] = learning::label4_from_sylva(c.label[i]);
-    if (const auto t = learning::traversability_target(c.label[i])) target[i] = *t;
+    if (const auto t = traversability_target(c.label[i])) target[i] = *t;
   }
   metrics_.add_labels(truth, f.label4);
   metrics_.add_traversability(target, f.scores);
@@ -95,7 +95,7 @@ void ClassificationEvaluator::finish(json& report) {
 
 void VoxelEvaluator::observe(const Frame& f) {
   if (!f.cloud.has_label() || f.world.size() != f.cloud.size()) return;
-  votes_.add(map_, f.world, f.cloud.label, f.origin, map_.config().max_range);
+  votes_.add(f.world, f.cloud.label, f.origin, map_.config().max_range);
   ++labelled_scans_;
 }
 
@@ -112,9 +112,9 @@ void GridEvaluator::observe(const Frame& f) {
   if (!f.scan.has_label()) return;
   // Truth: the scan moved with the simulator's poses.
   const io::Trajectory& gt = *source_.truth.base_trajectory;
-  const auto [ts, te] = map::scan_time_span(f.scan);
-  const map::WorldScan w = map::world_scan(f.scan, source_.T_base_lidar, map::pose_at(gt.stamps, gt.poses, ts),
-                                           map::pose_at(gt.stamps, gt.poses, te), min_range_);
+  const auto [ts, te] = scan_time_span(f.scan);
+  const odometry::WorldScan w = odometry::world_scan(f.scan, source_.T_base_lidar, io::pose_at(gt, ts),
+                                           io::pose_at(gt, te), min_range_);
   truth_->add_truth(w.points, w.labels, w.origin, *f.grid_window);
 }
 

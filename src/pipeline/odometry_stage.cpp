@@ -3,7 +3,7 @@
 #include <chrono>
 #include <limits>
 
-#include "sylva/map/scan_input.hpp"
+#include "sylva/odometry/deskew.hpp"
 #include "sylva/odometry/deskew.hpp"
 
 namespace sylva::pipeline {
@@ -32,7 +32,7 @@ std::unique_ptr<OdometryStage> OdometryStage::none(Options o) { return std::uniq
 
 void OdometryStage::process(Frame& f) {
   const auto t0 = clock_type::now();
-  std::tie(f.t_start, f.t_end) = map::scan_time_span(f.scan);
+  std::tie(f.t_start, f.t_end) = scan_time_span(f.scan);
   if (lio_) {
     const odometry::FrameResult r = lio_->register_frame(f.scan, use_imu_ ? f.imu : std::vector<ImuSample>{});
     f.T_start = r.start_pose, f.T_end = r.pose;
@@ -41,8 +41,8 @@ void OdometryStage::process(Frame& f) {
                                      r.beta,             r.imu_used,        r.gravity_term, r.imu_gap};
     f.posed = true;
   } else if (trajectory_) {
-    f.T_start = map::pose_at(trajectory_->stamps, trajectory_->poses, f.t_start);
-    f.T_end = map::pose_at(trajectory_->stamps, trajectory_->poses, f.t_end);
+    f.T_start = io::pose_at(*trajectory_, f.t_start);
+    f.T_end = io::pose_at(*trajectory_, f.t_end);
     f.posed = true;
   }
   f.ms[std::size_t(StageId::Odometry)] = ms_since(t0);

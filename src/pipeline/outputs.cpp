@@ -74,13 +74,14 @@ void write_trajectory(const std::string& out, const io::Trajectory& est, bool ki
 }
 
 std::vector<map::OccupiedVoxel> write_map(const std::string& out, const map::VdbMap& vdb, const io::Trajectory& est,
-                                          const std::optional<io::Trajectory>& truth) {
+                                          const std::optional<io::Trajectory>& truth, double robot_height) {
   const fs::path o(out);
   std::vector<map::OccupiedVoxel> occupied = vdb.occupied_voxels();
   vdb.save((o / "map.vdb").string());
   io::write_ply((o / "map.ply").string(), map::classified_cloud(vdb));
-  io::write_png((o / "traversability.png").string(), traversability_image(occupied));
-  viz::write_map_figures(out, occupied, vdb.config().voxel_size, est, truth);  // figures/
+  const double voxel = vdb.config().voxel_size;
+  io::write_png((o / "traversability.png").string(), traversability_image(occupied, voxel, robot_height, &vdb));
+  viz::write_map_figures(out, occupied, voxel, est, truth, &vdb, robot_height);  // figures/
   return occupied;
 }
 

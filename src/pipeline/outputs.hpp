@@ -13,10 +13,10 @@ namespace sylva::pipeline {
 
 // trajectory.tum (+ trajectory.kitti).
 void write_trajectory(const std::string& out, const io::Trajectory& est, bool kitti);
-// map.vdb, map.ply (the traversability classified cloud), traversability.png, figures/; returns
-// the occupied voxels (for the report and the evaluation).
+// map.vdb, map.ply (the traversability classified cloud), traversability.png, figures/ (the top
+// views within robot_height above the ground); returns the occupied voxels (report, evaluation).
 std::vector<map::OccupiedVoxel> write_map(const std::string& out, const map::VdbMap& vdb, const io::Trajectory& est,
-                                          const std::optional<io::Trajectory>& truth);
+                                          const std::optional<io::Trajectory>& truth, double robot_height);
 // DIR/NAME.npy + NAME.png for every output layer of the window, and elevation_vs_merged.png.
 void write_grid_layers(const std::string& dir, const grid::GridMap& window);
 // DIR/ with the recorded layers on the world raster, the truth masks and evaluation.png (ON Fig. 7).

@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "sylva/core/error.hpp"
-#include "sylva/map/scan_input.hpp"
+#include "sylva/odometry/deskew.hpp"
 #include "sylva/pipeline/bounded_queue.hpp"
 
 namespace sylva::pipeline {
@@ -58,6 +58,119 @@ class ErrorSlot {
   std::atomic<bool> failed_{false};
 };
 
+// One run's threads, queues and shared state: the reader, a worker per stage group, the observers.
+class RunThreads {
+ public:
+  RunThreads(const FrameSource& source, const RunnerConfig& config, const RunnerCallbacks& cb,
+             std::vector<std::vector<Stage*>> groups, const std::vector<Observer*>& observers)
+      : source_(source), cb_(cb), groups_(std::move(groups)), observers_(observers), gate_(cb.warning), gaps_(cb.warning) {
+    for (std::size_t g = 0; g <= groups_.size(); ++g) queues_.push_back(std::make_unique<FrameQueue>(config.queue_capacity));
+  }
+
+  RunStats run(std::size_t frames) {
+    stats_.frames_in_input = frames;
+    const auto t_begin = clock_type::now();
+    std::thread reader([&] { guarded([&] { read(frames); }), queues_.front()->close(); });
+    std::vector<std::thread> workers;
+    for (std::size_t g = 0; g < groups_.size(); ++g)
+      workers.emplace_back([&, g] { guarded([&] { work(g); }), queues_[g + 1]->close(); });
+    guarded([&] { observe(); });  // on this thread, in frame order
+    reader.join();
+    for (std::thread& t : workers) t.join();
+    error_.rethrow();
+    stats_.wall_s = std::chrono::duration<double>(clock_type::now() - t_begin).count();
+    stats_.skipped = gate_.report();
+    stats_.imu_gap_frames = gaps_.frames();
+    stats_.threads = groups_.size() + 2;
+    stats_.queue_high_water = nlohmann::json::object();
+    static const char* const kThreadNames[] = {"odometry", "classification", "mapping"};
+    for (std::size_t g = 0; g < groups_.size(); ++g)
+      stats_.queue_high_water[kThreadNames[thread_of(groups_[g].front()->id())]] = queues_[g]->high_water();
+    stats_.queue_high_water["observers"] = queues_.back()->high_water();
+    return stats_;
+  }
+
+ private:
+  // Runs f; an exception stops every thread (queues closed) and is kept for run() to rethrow.
+  template <class F>
+  void guarded(F&& f) {
+    try {
+      f();
+    } catch (...) {
+      error_.set(std::current_exception());
+      for (auto& q : queues_) q->close();
+    }
+  }
+
+  void read(std::size_t frames) {
+    for (std::size_t k = 0; k < frames; ++k) {
+      if (error_.failed()) break;
+      if (cb_.stop && cb_.stop->load()) {
+        stats_.interrupted = true;
+        break;
+      }
+      std::optional<Frame> f = read_frame(k);
+      if (f && !queues_.front()->push(std::move(*f))) break;
+    }
+  }
+
+  // Scan k through the fault gate (bad scans: a warning and no frame), the IMU samples up to its
+  // end, its camera images (one that cannot be read: a warning, the frame goes on without it).
+  std::optional<Frame> read_frame(std::size_t k) {
+    Frame f;
+    f.index = k;
+    f.t_in = clock_type::now();
+    std::optional<PointCloud> scan;
+    std::string load_error;
+    try {
+      scan = source_.read_scan(k);
+    } catch (const Error& e) {
+      load_error = e.message();
+    }
+    if (scan) f.scan_index = finite_index(*scan), f.points_in_file = scan->size();
+    std::optional<PointCloud> admitted = gate_.admit(k, std::move(scan), load_error);
+    if (!admitted) return std::nullopt;
+    f.scan = std::move(*admitted);
+    const double t_end = scan_time_span(f.scan).second;
+    const std::vector<ImuSample>& imu = source_.imu();
+    while (imu_next_ < imu.size() && imu[imu_next_].t <= t_end + 1e-9) f.imu.push_back(imu[imu_next_++]);
+    try {
+      f.images = source_.read_images(k);
+    } catch (const Error& e) {
+      cb_.warning("camera frame " + std::to_string(k) + " skipped: " + e.message());
+      stats_.images_unreadable.push_back(k);
+    }
+    f.ms[std::size_t(StageId::Read)] = std::chrono::duration<double, std::milli>(clock_type::now() - f.t_in).count();
+    return f;
+  }
+
+  void work(std::size_t g) {
+    while (std::optional<Frame> f = queues_[g]->pop()) {
+      for (Stage* s : groups_[g]) s->process(*f);
+      if (!queues_[g + 1]->push(std::move(*f))) break;
+    }
+  }
+
+  void observe() {
+    while (std::optional<Frame> f = queues_.back()->pop()) {
+      gaps_.frame(f->index, f->t_end, f->odometry && f->odometry->imu_gap);
+      for (Observer* o : observers_) o->observe(*f);
+      ++stats_.processed;
+    }
+  }
+
+  const FrameSource& source_;
+  const RunnerCallbacks& cb_;
+  std::vector<std::vector<Stage*>> groups_;
+  const std::vector<Observer*>& observers_;
+  std::vector<std::unique_ptr<FrameQueue>> queues_;  // in front of each group, then to the observers
+  ErrorSlot error_;
+  ScanGate gate_;
+  ImuGapWarning gaps_;
+  std::size_t imu_next_ = 0;
+  RunStats stats_;
+};
+
 }  // namespace
 
 Runner::Runner(const FrameSource& source, RunnerConfig config, RunnerCallbacks callbacks)
@@ -73,110 +186,16 @@ Stage& Runner::add(std::unique_ptr<Stage> stage) {
 }
 
 RunStats Runner::run(std::size_t max_frames) {
-  RunStats stats;
-  const SourceInfo& info = source_.info();
-  const std::size_t frames = max_frames > 0 ? std::min(max_frames, info.frames) : info.frames;
-  stats.frames_in_input = frames;
-
-  // Stage groups, one thread each, in pipeline order; a queue in front of each and one to the observers.
+  const std::size_t frames = max_frames > 0 ? std::min(max_frames, source_.info().frames) : source_.info().frames;
+  // Stage groups, one thread each, in pipeline order.
   std::vector<std::vector<Stage*>> groups;
   int last_thread = -1;
   for (const auto& s : stages_) {
     if (thread_of(s->id()) != last_thread) groups.emplace_back(), last_thread = thread_of(s->id());
     groups.back().push_back(s.get());
   }
-  std::vector<std::unique_ptr<FrameQueue>> queues;
-  for (std::size_t g = 0; g <= groups.size(); ++g) queues.push_back(std::make_unique<FrameQueue>(config_.queue_capacity));
-  ErrorSlot error;
-  const auto close_all = [&] {
-    for (auto& q : queues) q->close();
-  };
-  const auto stop_requested = [&] { return error.failed() || (callbacks_.stop && callbacks_.stop->load()); };
-
-  ScanGate gate(callbacks_.warning);
-  const auto t_begin = clock_type::now();
-  std::thread reader([&] {
-    try {
-      std::size_t imu_next = 0;
-      const std::vector<ImuSample>& imu = source_.imu();
-      for (std::size_t k = 0; k < frames; ++k) {
-        if (stop_requested()) {
-          stats.interrupted = !error.failed();
-          break;
-        }
-        Frame f;
-        f.index = k;
-        f.t_in = clock_type::now();
-        std::optional<PointCloud> scan;
-        std::string load_error;
-        try {
-          scan = source_.read_scan(k);
-        } catch (const Error& e) {
-          load_error = e.message();
-        }
-        if (scan) f.scan_index = finite_index(*scan), f.points_in_file = scan->size();
-        std::optional<PointCloud> admitted = gate.admit(k, std::move(scan), load_error);  // bad scans: warn, skip
-        if (!admitted) continue;
-        f.scan = std::move(*admitted);
-        const double t_end = map::scan_time_span(f.scan).second;
-        while (imu_next < imu.size() && imu[imu_next].t <= t_end + 1e-9) f.imu.push_back(imu[imu_next++]);
-        try {
-          f.images = source_.read_images(k);
-        } catch (const Error& e) {  // a missing or damaged image: the robot keeps going
-          callbacks_.warning("camera frame " + std::to_string(k) + " skipped: " + e.message());
-          stats.images_unreadable.push_back(k);
-        }
-        f.ms[std::size_t(StageId::Read)] = std::chrono::duration<double, std::milli>(clock_type::now() - f.t_in).count();
-        if (!queues.front()->push(std::move(f))) break;
-      }
-    } catch (...) {
-      error.set(std::current_exception());
-      close_all();
-    }
-    queues.front()->close();
-  });
-
-  std::vector<std::thread> workers;
-  for (std::size_t g = 0; g < groups.size(); ++g)
-    workers.emplace_back([&, g] {
-      try {
-        while (std::optional<Frame> f = queues[g]->pop()) {
-          for (Stage* s : groups[g]) s->process(*f);
-          if (!queues[g + 1]->push(std::move(*f))) break;
-        }
-      } catch (...) {
-        error.set(std::current_exception());
-        close_all();
-      }
-      queues[g + 1]->close();
-    });
-
-  // Observers on this thread, in frame order.
-  ImuGapWarning gaps(callbacks_.warning);
-  try {
-    while (std::optional<Frame> f = queues.back()->pop()) {
-      gaps.frame(f->index, f->t_end, f->odometry && f->odometry->imu_gap);
-      for (Observer* o : observers_) o->observe(*f);
-      ++stats.processed;
-    }
-  } catch (...) {
-    error.set(std::current_exception());
-    close_all();
-  }
-  reader.join();
-  for (std::thread& t : workers) t.join();
-  error.rethrow();
-
-  stats.wall_s = std::chrono::duration<double>(clock_type::now() - t_begin).count();
-  stats.skipped = gate.report();
-  stats.imu_gap_frames = gaps.frames();
-  stats.threads = groups.size() + 2;
-  stats.queue_high_water = nlohmann::json::object();
-  static const char* const kThreadNames[] = {"odometry", "classification", "mapping"};
-  for (std::size_t g = 0; g < groups.size(); ++g)
-    stats.queue_high_water[kThreadNames[thread_of(groups[g].front()->id())]] = queues[g]->high_water();
-  stats.queue_high_water["observers"] = queues.back()->high_water();
-  return stats;
+  RunThreads threads(source_, config_, callbacks_, std::move(groups), observers_);
+  return threads.run(frames);
 }
 
 const char* stage_name(StageId s) {

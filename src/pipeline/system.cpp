@@ -8,7 +8,7 @@
 #include "sylva/core/file_util.hpp"
 #include "sylva/eval/timing.hpp"
 #include "sylva/learning/classifier.hpp"
-#include "sylva/map/scan_input.hpp"
+#include "sylva/odometry/deskew.hpp"
 #include "sylva/pipeline/classification_stage.hpp"
 #include "sylva/pipeline/fusion_stage.hpp"
 #include "sylva/pipeline/grid_stage.hpp"
@@ -203,7 +203,7 @@ void add_evaluation(Pipeline& P, const Plan& p, const SourceInfo& s, const Syste
   if (p.poses == "odometry") {
     const io::Trajectory& gt = *s.truth.base_trajectory;
     P.grid->set_anchor([&gt](const Frame& f) -> std::optional<SE3> {
-      return map::pose_at(gt.stamps, gt.poses, f.t_end) * f.T_end.inverse();
+      return io::pose_at(gt, f.t_end) * f.T_end.inverse();
     });
   }
   P.grid->snapshot_layers(eval::GridTruth::recorded_layers());
@@ -272,10 +272,11 @@ void odometry_blocks(json& j, const Pipeline& P, const RunStats& stats) {
 }
 
 // map.vdb, map.ply, figures/ and the report's "map" block.
-void map_outputs(json& j, const SystemRequest& r, const Pipeline& P, const io::Trajectory& est,
+void map_outputs(json& j, const SystemRequest& r, const Pipeline& P, const Plan& p, const io::Trajectory& est,
                  const std::optional<io::Trajectory>& truth) {
   const map::VdbMap& vdb = P.map->map();
-  const std::vector<map::OccupiedVoxel> occupied = write_map(r.out, vdb, est, truth);
+  // The figures look within robot height above the ground: the platform's, else 1 m.
+  const std::vector<map::OccupiedVoxel> occupied = write_map(r.out, vdb, est, truth, p.robot_height > 0 ? p.robot_height : 1.0);
   eval::VoxelAccuracy acc;
   if (P.voxels) acc = P.voxels->evaluate(occupied);
   else
@@ -343,7 +344,7 @@ json finish_command(const SystemRequest& r, const FrameSource& source, const Run
   if (r.command == Command::Odometry || r.command == Command::Run) write_trajectory(r.out, est, r.command == Command::Odometry);
   if (r.command == Command::Odometry && !P.trajectory.frames_csv().empty())
     write_file_atomic((out / "frames.csv").string(), P.trajectory.frames_csv());
-  if (P.map) map_outputs(j, r, P, est, truth);
+  if (P.map) map_outputs(j, r, P, p, est, truth);
   if (P.grid) grid_outputs(j, r, P, p);
   if (r.command == Command::Classify) classify_blocks(j, P);
   if (!r.mcap.empty()) write_results_mcap(r.mcap, est, P.map ? &P.map->map() : nullptr, P.grid ? &P.grid->grid() : nullptr);

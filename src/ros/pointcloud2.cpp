@@ -1,5 +1,7 @@
 #include "sylva/ros/pointcloud2.hpp"
 
+#include "sylva/io/point_fields.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -34,22 +36,6 @@ double load_as_double(const char* p, std::uint8_t type, io::Endian e) {
   }
 }
 
-enum class Role { X, Y, Z, Intensity, TimeNs, TimeRel, TimeAbs, Ring, Label, Extra };
-
-Role role_of(const PointField& f, bool have_intensity) {
-  const std::string& n = f.name;
-  if (n == "x") return Role::X;
-  if (n == "y") return Role::Y;
-  if (n == "z") return Role::Z;
-  if (n == "intensity" || (!have_intensity && (n == "reflectivity" || n == "signal"))) return Role::Intensity;
-  if (n == "t" || n == "offset_time") return Role::TimeNs;
-  if (n == "time" || n == "time_offset") return Role::TimeRel;
-  if (n == "timestamp") return f.datatype == PointField::FLOAT64 ? Role::TimeAbs : Role::TimeRel;
-  if (n == "ring" || n == "line" || n == "channel") return Role::Ring;
-  if (n == "label") return Role::Label;
-  return Role::Extra;
-}
-
 }  // namespace
 
 PointCloud to_point_cloud(const PointCloud2& msg, const std::string& context) {
@@ -62,27 +48,30 @@ PointCloud to_point_cloud(const PointCloud2& msg, const std::string& context) {
     throw Error("PointCloud2 data holds " + std::to_string(msg.data.size()) + " bytes, fewer than its " +
                     std::to_string(msg.width) + " x " + std::to_string(msg.height) + " points need",
                 context);
-  bool have_intensity = false;
-  for (const auto& f : msg.fields) have_intensity |= f.name == "intensity";
   struct Col {
-    Role role;
+    io::FieldRole role;
     std::uint32_t offset;
     std::uint8_t type;
     std::string name;
   };
   std::vector<Col> cols;
   int xyz = 0;
-  bool intensity_taken = false, time_taken = false;
+  std::vector<std::string_view> names;
+  std::vector<bool> integer, float64;
   for (const auto& f : msg.fields) {
     const std::size_t size = datatype_size(f.datatype);
     if (size == 0) throw Error("PointCloud2 field '" + f.name + "' has unknown datatype " + std::to_string(f.datatype), context);
     if (std::uint64_t(f.offset) + size * std::max<std::uint32_t>(f.count, 1) > msg.point_step)
       throw Error("PointCloud2 field '" + f.name + "' lies past point_step", context);
-    Role r = role_of(f, have_intensity);
-    if (r == Role::Intensity) r = intensity_taken ? Role::Extra : (intensity_taken = true, r);
-    if (r == Role::TimeNs || r == Role::TimeRel || r == Role::TimeAbs) r = time_taken ? Role::Extra : (time_taken = true, r);
-    xyz += (r == Role::X) + (r == Role::Y) + (r == Role::Z);
-    cols.push_back({r, f.offset, f.datatype, f.name});
+    names.push_back(f.name);
+    integer.push_back(f.datatype != PointField::FLOAT32 && f.datatype != PointField::FLOAT64);
+    float64.push_back(f.datatype == PointField::FLOAT64);
+  }
+  const std::vector<io::FieldRole> roles = io::field_roles(names, integer, float64);  // one rule set (io/point_fields.hpp)
+  for (std::size_t k = 0; k < msg.fields.size(); ++k) {
+    const io::FieldRole r = roles[k];
+    xyz += (r == io::FieldRole::X) + (r == io::FieldRole::Y) + (r == io::FieldRole::Z);
+    cols.push_back({r, msg.fields[k].offset, msg.fields[k].datatype, msg.fields[k].name});
   }
   if (xyz != 3) throw Error("PointCloud2 has no x, y and z fields", context);
 
@@ -93,17 +82,17 @@ PointCloud to_point_cloud(const PointCloud2& msg, const std::string& context) {
   std::vector<std::vector<double>*> extra_cols(cols.size(), nullptr);
   for (std::size_t k = 0; k < cols.size(); ++k) {
     switch (cols[k].role) {
-      case Role::Intensity: c.intensity.resize(n); break;
-      case Role::TimeNs: case Role::TimeRel: c.time.resize(n); break;
-      case Role::TimeAbs: abs_time.resize(n); c.time.resize(n); break;
-      case Role::Ring: c.ring.resize(n); break;
-      case Role::Label: c.label.resize(n); break;
-      case Role::Extra: c.extras.push_back({cols[k].name, std::vector<double>(n)}); break;
+      case io::FieldRole::Intensity: c.intensity.resize(n); break;
+      case io::FieldRole::TimeNs: case io::FieldRole::TimeRel: c.time.resize(n); break;
+      case io::FieldRole::TimeAbs: abs_time.resize(n); c.time.resize(n); break;
+      case io::FieldRole::Ring: c.ring.resize(n); break;
+      case io::FieldRole::Label: c.label.resize(n); break;
+      case io::FieldRole::Extra: c.extras.push_back({cols[k].name, std::vector<double>(n)}); break;
       default: break;
     }
   }
   for (std::size_t k = 0, e = 0; k < cols.size(); ++k)
-    if (cols[k].role == Role::Extra) extra_cols[k] = &c.extras[e++].values;
+    if (cols[k].role == io::FieldRole::Extra) extra_cols[k] = &c.extras[e++].values;
 
   const io::Endian endian = msg.is_bigendian ? io::Endian::Big : io::Endian::Little;
   std::size_t i = 0;
@@ -114,28 +103,22 @@ PointCloud to_point_cloud(const PointCloud2& msg, const std::string& context) {
       for (std::size_t k = 0; k < cols.size(); ++k) {
         const double v = load_as_double(p + cols[k].offset, cols[k].type, endian);
         switch (cols[k].role) {
-          case Role::X: c.xyz[i].x() = v; break;
-          case Role::Y: c.xyz[i].y() = v; break;
-          case Role::Z: c.xyz[i].z() = v; break;
-          case Role::Intensity: c.intensity[i] = float(v); break;
-          case Role::TimeNs: c.time[i] = float(v * 1e-9); break;
-          case Role::TimeRel: c.time[i] = float(v); break;
-          case Role::TimeAbs: abs_time[i] = v; break;
-          case Role::Ring: c.ring[i] = std::uint16_t(std::clamp(v, 0.0, 65535.0)); break;
-          case Role::Label: c.label[i] = std::uint16_t(std::clamp(v, 0.0, 65535.0)); break;
-          case Role::Extra: (*extra_cols[k])[i] = v; break;
+          case io::FieldRole::X: c.xyz[i].x() = v; break;
+          case io::FieldRole::Y: c.xyz[i].y() = v; break;
+          case io::FieldRole::Z: c.xyz[i].z() = v; break;
+          case io::FieldRole::Intensity: c.intensity[i] = float(v); break;
+          case io::FieldRole::TimeNs: c.time[i] = float(v * 1e-9); break;
+          case io::FieldRole::TimeRel: c.time[i] = float(v); break;
+          case io::FieldRole::TimeAbs: abs_time[i] = v; break;
+          case io::FieldRole::Ring: c.ring[i] = std::uint16_t(std::clamp(v, 0.0, 65535.0)); break;
+          case io::FieldRole::Label: c.label[i] = std::uint16_t(std::clamp(v, 0.0, 65535.0)); break;
+          case io::FieldRole::Extra: (*extra_cols[k])[i] = v; break;
         }
       }
     }
   }
-  if (!abs_time.empty()) {
-    // Livox publishes absolute nanoseconds in a float64 `timestamp`.
-    const double scale = std::any_of(abs_time.begin(), abs_time.end(), [](double t) { return t > 1e12; }) ? 1e-9 : 1.0;
-    double t0 = c.stamp;
-    if (t0 == 0.0 && n > 0) t0 = *std::min_element(abs_time.begin(), abs_time.end()) * scale;
-    c.stamp = t0;
-    for (std::size_t j = 0; j < n; ++j) c.time[j] = float(abs_time[j] * scale - t0);
-  }
+  // The header stamp is the reference of absolute point times; a zero stamp: the earliest point.
+  if (!abs_time.empty()) io::set_absolute_times(c, abs_time, c.stamp != 0.0 ? std::optional(c.stamp) : std::nullopt);
   remove_non_finite(c);
   return c;
 }

@@ -1,18 +1,9 @@
 #include "sylva/viz/decimate.hpp"
 
-#include <cmath>
-#include <unordered_set>
+#include "sylva/core/key_table.hpp"
+#include "sylva/core/voxel_key.hpp"
 
 namespace sylva::viz {
-
-namespace {
-
-std::uint64_t cell_key(const Eigen::Vector3d& p, double cell) {
-  const auto k = [&](double v) { return std::uint64_t(std::int64_t(std::floor(v / cell)) & 0x1FFFFF); };  // 21 bits each
-  return k(p.x()) << 42 | k(p.y()) << 21 | k(p.z());
-}
-
-}  // namespace
 
 Decimation decimate(const std::vector<Eigen::Vector3d>& points, std::size_t max_points, double cell_m) {
   Decimation d;
@@ -24,11 +15,13 @@ Decimation decimate(const std::vector<Eigen::Vector3d>& points, std::size_t max_
   }
   for (int level = 1; level < 20; ++level) {
     d.cell_m *= 2;
-    std::unordered_set<std::uint64_t> seen;
-    seen.reserve(points.size());
+    KeyTable seen(max_points + 1);
     d.kept.clear();
-    for (std::size_t i = 0; i < points.size() && d.kept.size() <= max_points; ++i)
-      if (seen.insert(cell_key(points[i], d.cell_m)).second) d.kept.push_back(i);
+    const double inv = 1.0 / d.cell_m;
+    for (std::size_t i = 0; i < points.size() && d.kept.size() <= max_points; ++i) {
+      const std::int32_t next = std::int32_t(d.kept.size());
+      if (seen.insert(pack_key(voxel_key(points[i], inv)), next) == next) d.kept.push_back(i);  // first point of its cell
+    }
     if (d.kept.size() <= max_points) return d;
   }
   d.kept.resize(max_points);  // a degenerate spread: the first points

@@ -17,6 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr Rgb kUnknown{48, 48, 48};  // neutral dark grey: in none of the colour maps
+constexpr Rgb kSeenFreeColour{130, 130, 130};  // seen by the map, nothing scored there
 
 io::Image8 map_panel(const io::Image8& cells, const Raster& r, int scale) {
   io::Image8 im = upscale(cells, scale);
@@ -49,7 +50,7 @@ int display_scale(int rows, int cols) {
 
 io::Image8 scalar_figure(const Raster& r, Colormap map, double lo, double hi, const std::string& label, const std::string& title) {
   const int s = display_scale(r.rows, r.cols);
-  const io::Image8 panel = map_panel(render_scalar(r, map, lo, hi, kUnknown), r, s);
+  const io::Image8 panel = map_panel(render_scalar(r, map, lo, hi, kUnknown, kSeenFreeColour), r, s);
   return compose(title, {panel, colour_bar(map, lo, hi, label, panel.height)});
 }
 
@@ -100,7 +101,7 @@ io::Image8 elevation_comparison_figure(const Raster& elevation, const Raster& me
 io::Image8 trajectory_figure(const Raster& traversability, const std::vector<Eigen::Vector3d>& estimate,
                              const std::vector<Eigen::Vector3d>& truth) {
   const int s = display_scale(traversability.rows, traversability.cols);
-  io::Image8 panel = map_panel(render_scalar(traversability, Colormap::Viridis, 0.0, 1.0, kBlack), traversability, s);
+  io::Image8 panel = map_panel(render_scalar(traversability, Colormap::Viridis, 0.0, 1.0, kBlack, kSeenFreeColour), traversability, s);
   for (std::uint8_t& v : panel.data) v = std::uint8_t(v * 0.6);  // dimmed: the paths stand out
   draw_scale_bar(panel, traversability.resolution / s);
   const Rgb est_c{255, 255, 255}, truth_c{255, 60, 60};
@@ -112,15 +113,18 @@ io::Image8 trajectory_figure(const Raster& traversability, const std::vector<Eig
 }
 
 void write_map_figures(const std::string& dir, const std::vector<map::OccupiedVoxel>& occupied, double voxel_size,
-                       const io::Trajectory& estimate, const std::optional<io::Trajectory>& truth) {
+                       const io::Trajectory& estimate, const std::optional<io::Trajectory>& truth,
+                       const map::VdbMap* known, double robot_height) {
   const fs::path out = fs::path(dir) / "figures";
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw Error("cannot create output directory: " + ec.message(), out.string());
   // At most 1024 columns a side (a 100 m x 100 m area at 0.1 m): the figures stay a few MB at most.
-  const Raster trav = traversability_raster(occupied, voxel_size, 1024);
+  Raster trav = traversability_raster(occupied, voxel_size, 1024, robot_height);
+  if (known) mark_known_cells(trav, *known);
   io::write_png((out / "traversability.png").string(),
-                scalar_figure(trav, Colormap::Viridis, 0.0, 1.0, "p trav.", "traversability (D4.4 Fig. 1)"));
+                scalar_figure(trav, Colormap::Viridis, 0.0, 1.0, "p trav.",
+                              "traversability within robot height (D4.4 Fig. 1); grey: seen, nothing scored"));
   const Raster height = occupancy_height_raster(occupied, voxel_size, 1024);
   const auto [lo, hi] = value_range(height);
   io::write_png((out / "occupancy.png").string(),

@@ -56,8 +56,12 @@ Raster column_raster(const std::vector<map::OccupiedVoxel>& occupied, double vox
 
 }  // namespace
 
-io::Image8 render_scalar(const Raster& r, Colormap map, double lo, double hi, Rgb unknown) {
-  return render(r, [&](float v) { return std::isnan(v) ? unknown : colour(map, hi > lo ? (v - lo) / (hi - lo) : 0.0); });
+io::Image8 render_scalar(const Raster& r, Colormap map, double lo, double hi, Rgb unknown, std::optional<Rgb> seen_free) {
+  return render(r, [&](float v) {
+    if (std::isnan(v)) return unknown;
+    if (seen_free && v == kSeenFree) return *seen_free;
+    return colour(map, hi > lo ? (v - lo) / (hi - lo) : 0.0);
+  });
 }
 
 io::Image8 render_classes(const Raster& r, Rgb unknown) {
@@ -72,12 +76,35 @@ std::pair<double, double> value_range(const Raster& r) {
   return {lo, hi};
 }
 
-Raster traversability_raster(const std::vector<map::OccupiedVoxel>& occupied, double voxel_size, int max_cells) {
-  return column_raster(
-      occupied, voxel_size, max_cells,
-      // 0.5 exactly: OccupiedVoxel's default, no score fused
-      [](const map::OccupiedVoxel& v, bool has, int z) { return v.p_traversability != 0.5f && (!has || v.key.z() < z); },
-      [](const map::OccupiedVoxel& v) { return v.p_traversability; });
+Raster traversability_raster(const std::vector<map::OccupiedVoxel>& occupied, double voxel_size, int max_cells,
+                             double robot_height) {
+  // The ground of each column first: its lowest scored voxel.
+  Raster ground = column_raster(
+      occupied, voxel_size, max_cells, [](const map::OccupiedVoxel& v, bool has, int z) { return v.scored && (!has || v.key.z() < z); },
+      [](const map::OccupiedVoxel& v) { return float(v.key.z()); });
+  const int band = int(std::lround(robot_height / voxel_size));
+  Raster r = ground;
+  std::fill(r.values.begin(), r.values.end(), std::numeric_limits<float>::quiet_NaN());
+  const int x0 = int(std::lround(r.origin_x / voxel_size)), y0 = int(std::lround(r.origin_y / voxel_size));
+  for (const auto& v : occupied) {
+    const int x = v.key.x() - x0, y = v.key.y() - y0;
+    if (!v.scored || x < 0 || y < 0 || x >= r.cols || y >= r.rows) continue;
+    const std::size_t k = std::size_t(y) * r.cols + x;
+    if (v.key.z() - int(ground.values[k]) > band) continue;  // above the robot: not in its way
+    if (std::isnan(r.values[k]) || v.p_traversability < r.values[k]) r.values[k] = v.p_traversability;
+  }
+  return r;
+}
+
+void mark_known_cells(Raster& r, const map::VdbMap& vdb) {
+  const double inv = 1.0 / r.resolution;
+  const int x0 = int(std::lround(r.origin_x * inv)), y0 = int(std::lround(r.origin_y * inv));
+  vdb.for_each_known([&](const Eigen::Vector3i& key, std::int16_t) {
+    const int x = key.x() - x0, y = key.y() - y0;
+    if (x < 0 || y < 0 || x >= r.cols || y >= r.rows) return;
+    float& v = r.values[std::size_t(y) * r.cols + x];
+    if (std::isnan(v)) v = kSeenFree;
+  });
 }
 
 Raster occupancy_height_raster(const std::vector<map::OccupiedVoxel>& occupied, double voxel_size, int max_cells) {

@@ -12,7 +12,7 @@
 #include "sylva/io/cloud_io.hpp"
 #include "sylva/io/sequence.hpp"
 #include "sylva/io/trajectory.hpp"
-#include "sylva/map/scan_input.hpp"
+#include "sylva/odometry/deskew.hpp"
 #include "sylva_testing.hpp"
 
 using sylva::testing::sylva_cli;
@@ -75,9 +75,9 @@ TEST(LearningCli, LabelTransferAgreesWithTrueLabels) {
   sylva::PointCloud aggregate;
   for (int k = 1; k < meta.frames; k += 2) {
     const auto scan = sylva::io::read_sequence_scan(seq, k).cloud;
-    const auto [t0, t1] = sylva::map::scan_time_span(scan);
-    const auto w = sylva::map::world_scan(scan, T_bl, sylva::map::pose_at(gt.stamps, gt.poses, t0),
-                                          sylva::map::pose_at(gt.stamps, gt.poses, t1), 0.0);
+    const auto [t0, t1] = sylva::scan_time_span(scan);
+    const auto w = sylva::odometry::world_scan(scan, T_bl, sylva::io::pose_at(gt, t0),
+                                          sylva::io::pose_at(gt, t1), 0.0);
     aggregate.xyz.insert(aggregate.xyz.end(), w.points.begin(), w.points.end());
     aggregate.label.insert(aggregate.label.end(), w.labels.begin(), w.labels.end());
   }

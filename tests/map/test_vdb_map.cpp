@@ -13,6 +13,7 @@
 #include <tbb/global_control.h>
 
 #include "sylva/core/error.hpp"
+#include "sylva/core/classes.hpp"
 #include "sylva/map/traversability.hpp"
 #include "sylva/map/vdb_map.hpp"
 
@@ -78,11 +79,11 @@ struct ReferenceMap {
     for (const Key& k : free)
       if (!hits.count(k)) {
         float& l = logodds[k];
-        l = std::max(l + float(sm::logodds(c.prob_miss)), float(sm::logodds(c.clamp_min)));
+        l = std::max(l + float(sylva::log_odds(c.prob_miss)), float(sylva::log_odds(c.clamp_min)));
       }
     for (const Key& k : hits) {
       float& l = logodds[k];
-      l = std::min(l + float(sm::logodds(c.prob_hit)), float(sm::logodds(c.clamp_max)));
+      l = std::min(l + float(sylva::log_odds(c.prob_hit)), float(sylva::log_odds(c.clamp_max)));
     }
   }
 };
@@ -327,16 +328,16 @@ TEST(VdbMap, TraversabilityIsMeanLogitPerScanSummedOverScans) {
 }
 
 TEST(VdbMap, ClassScores) {
-  EXPECT_EQ(*sm::class_score(1), 1.0);
-  EXPECT_EQ(*sm::class_score(2), 0.8);
-  EXPECT_EQ(*sm::class_score(3), 0.8);
-  EXPECT_EQ(*sm::class_score(4), 0.0);
-  EXPECT_EQ(*sm::class_score(8), 0.0);
-  EXPECT_FALSE(sm::class_score(0));
-  EXPECT_FALSE(sm::class_score(9));
+  EXPECT_EQ(*sylva::traversability_target(1), 1.0f);
+  EXPECT_EQ(*sylva::traversability_target(2), 0.8f);
+  EXPECT_EQ(*sylva::traversability_target(3), 0.8f);
+  EXPECT_EQ(*sylva::traversability_target(4), 0.0f);
+  EXPECT_EQ(*sylva::traversability_target(8), 0.0f);
+  EXPECT_FALSE(sylva::traversability_target(0));
+  EXPECT_FALSE(sylva::traversability_target(9));
   EXPECT_NEAR(sm::score_logit(1.0, 0.99), std::log(99.0), 1e-5);
   EXPECT_NEAR(sm::score_logit(0.8, 0.99), std::log(4.0), 1e-5);
-  const auto l = sm::logits_from_labels({0, 1, 4}, 0.99);
+  const auto l = sm::score_logits({std::nanf(""), 1.0f, 0.0f}, 0.99);
   EXPECT_TRUE(std::isnan(l[0]));
   EXPECT_GT(l[1], 4.0f);
   EXPECT_LT(l[2], -4.0f);

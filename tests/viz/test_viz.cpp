@@ -129,8 +129,8 @@ TEST(Raster, NorthUpAndGeoreferenced) {
   EXPECT_EQ(pixel(im, 1, 1), colour(Colormap::Viridis, 1.0));
   EXPECT_EQ(pixel(im, 0, 0), (Rgb{1, 2, 3}));
   std::vector<map::OccupiedVoxel> v(3);
-  v[0].key = {4, -2, 0}, v[0].center = {0.5, -0.3, 0.1}, v[0].p_traversability = 0.9f;
-  v[1].key = {4, -2, 7}, v[1].center = {0.5, -0.3, 1.5}, v[1].p_traversability = 0.2f;
+  v[0].key = {4, -2, 0}, v[0].center = {0.5, -0.3, 0.1}, v[0].p_traversability = 0.9f, v[0].scored = true;
+  v[1].key = {4, -2, 7}, v[1].center = {0.5, -0.3, 1.5}, v[1].p_traversability = 0.2f, v[1].scored = true;
   v[2].key = {6, -1, 3}, v[2].center = {0.7, -0.1, 0.7};  // no score
   const Raster t = traversability_raster(v, 0.2);
   EXPECT_EQ(t.cols, 3);

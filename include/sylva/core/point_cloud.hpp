@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -62,6 +63,8 @@ void transform(PointCloud& cloud, const SE3& T);
 PointCloud transformed(const PointCloud& cloud, const SE3& T);
 // Drops points with a non-finite coordinate; returns how many were dropped.
 std::size_t remove_non_finite(PointCloud& cloud);
+// First and last absolute point time of a scan (stamp + time); (stamp, stamp) without times.
+std::pair<double, double> scan_time_span(const PointCloud& scan);
 
 struct Bounds {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();

@@ -5,12 +5,12 @@
 // (D4.4 §4.1), are compared with the majority. Needs only the map's voxel keys while the run goes,
 // so it runs beside the mapping, not inside it.
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "sylva/map/vdb_map.hpp"
+#include "sylva/core/key_table.hpp"
+#include "sylva/map/vdb_map.hpp"  // OccupiedVoxel
 
 namespace sylva::eval {
 
@@ -21,18 +21,20 @@ struct VoxelAccuracy {
 
 class VoxelLabelVotes {
  public:
+  explicit VoxelLabelVotes(double voxel_size) : inv_voxel_size_(1.0 / voxel_size) {}
   // World points with their classes; points farther than max_range from origin don't vote.
-  // Reads only vdb.key() (the config), so it may run while another thread integrates.
-  void add(const map::VdbMap& vdb, const std::vector<Eigen::Vector3d>& points, const std::vector<std::uint16_t>& labels,
+  void add(const std::vector<Eigen::Vector3d>& points, const std::vector<std::uint16_t>& labels,
            const Eigen::Vector3d& origin, double max_range);
   bool empty() const { return votes_.empty(); }
-  VoxelAccuracy evaluate(const map::VdbMap& vdb, const std::vector<map::OccupiedVoxel>& occupied) const;
+  VoxelAccuracy evaluate(const std::vector<map::OccupiedVoxel>& occupied) const;
 
  private:
   struct Votes {
     std::uint32_t traversable = 0, other = 0;
   };
-  std::unordered_map<std::uint64_t, Votes> votes_;
+  double inv_voxel_size_;
+  KeyTable index_;            // packed voxel key -> index into votes_
+  std::vector<Votes> votes_;
 };
 
 }  // namespace sylva::eval

@@ -59,12 +59,6 @@ class SemanticGrid {
   const GridConfig& config() const { return config_; }
   double robot_height() const { return robot_height_; }
   std::uint64_t steps() const { return steps_; }
-  // Per-class log-odds layer of the ground (false) or obstacle (true) sector.
-  int class_layer(bool obstacle_sector, int class_id) const {
-    return (obstacle_sector ? obstacle_class_layers_ : ground_class_layers_)[std::size_t(class_id)];
-  }
-  bool is_obstacle_class(int c) const { return c >= 0 && c < kNumClasses && is_obstacle_class_[std::size_t(c)]; }
-  bool is_traversable_class(int c) const { return c >= 0 && c < kNumClasses && is_traversable_class_[std::size_t(c)]; }
 
  private:
   struct Hit {  // one point of this step

@@ -30,5 +30,8 @@ void write_kitti_poses(const std::string& path, const Trajectory& traj);
 
 // Length along the positions, metres.
 double path_length(const Trajectory& traj);
+// The pose at t by se(3) interpolation between the samples around it, held at the ends. Throws
+// sylva::Error for an empty trajectory.
+SE3 pose_at(const Trajectory& traj, double t);
 
 }  // namespace sylva::io

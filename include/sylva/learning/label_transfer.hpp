@@ -5,7 +5,8 @@
 #include <vector>
 
 #include "sylva/core/point_cloud.hpp"
-#include "sylva/learning/coord_hash.hpp"
+#include "sylva/core/key_table.hpp"
+#include "sylva/core/voxel_key.hpp"
 
 namespace sylva::learning {
 
@@ -21,7 +22,7 @@ class LabelIndex {
   std::uint64_t key(const Eigen::Vector3d& p) const;
   const PointCloud* cloud_;
   double max_distance_, cell_;
-  CoordHash table_;
+  KeyTable table_;
   std::vector<int> start_, members_;
 };
 

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <optional>
 
+#include "sylva/core/classes.hpp"  // traversability_target
+
 namespace sylva::learning {
 
 enum Label4 : std::uint8_t { kGround = 0, kShrub = 1, kStem = 2, kCanopy = 3, kIgnore = 255 };
@@ -11,8 +13,6 @@ const char* label4_name(int l);  // "ground", "shrub", "stem", "canopy"
 // sylva SemanticClass -> 4 classes: ground -> ground; grass, shrub -> shrub (both 0.8 targets);
 // stem, deadwood (fallen logs) -> stem; canopy -> canopy; rock, dynamic, unknown, sky -> ignored.
 std::uint8_t label4_from_sylva(std::uint16_t sylva_class);
-// Traversability target (D4.4 §3): 1.0 ground, 0.8 grass/shrub, 0.0 stem/canopy/rock/deadwood/dynamic.
-std::optional<float> traversability_target(std::uint16_t sylva_class);
 // SemanticKITTI id -> 4 classes (issue 5): road/parking/sidewalk/other-ground/terrain -> ground,
 // vegetation -> canopy above `canopy_height` over the ground else shrub, trunk/pole -> stem.
 std::uint8_t label4_from_kitti(std::uint16_t kitti_id, double height_above_ground, double canopy_height = 2.0);

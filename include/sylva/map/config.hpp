@@ -1,6 +1,6 @@
 #pragma once
 // Settings of the occupancy + traversability map (D4.4 §4), defaults as OctoMap's.
-#include <cmath>
+#include "sylva/core/log_odds.hpp"
 
 namespace sylva::map {
 
@@ -22,9 +22,5 @@ struct MapConfig {
     v("score_clamp", score_clamp);
   }
 };
-
-// l(x) = log(p / (1 - p)) and its inverse, D4.4 eq. (18) and (20).
-inline double logodds(double p) { return std::log(p / (1.0 - p)); }
-inline double probability(double l) { return 1.0 / (1.0 + std::exp(-l)); }
 
 }  // namespace sylva::map

@@ -37,6 +37,7 @@ struct OccupiedVoxel {
   Eigen::Vector3d center;
   float p_occupancy = 0.5f;
   float p_traversability = 0.5f;  // 0.5 where no point with a score fell into the voxel
+  bool scored = false;            // a score was fused into the voxel
 };
 
 class VdbMap {

@@ -83,4 +83,17 @@ PointCloud redeskew(const PointCloud& scan_B, const SE3& T_start, double t_start
                     const Eigen::Vector3d& sensor_origin_B = Eigen::Vector3d::Zero(),
                     std::vector<std::uint32_t>* kept = nullptr);
 
+// What a scan is in the world frame: points, their classes, the sensor origin at the scan end.
+struct WorldScan {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::uint16_t> labels;  // empty when the scan has none
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+};
+
+// D4.4 §3: a LiDAR-frame scan re-deskewed with the base poses T_start at its first and T_end at its
+// last point time (redeskew above), points closer than min_range to the sensor dropped, then moved
+// to the world frame (evaluation truth, label transfer).
+WorldScan world_scan(const PointCloud& scan_L, const SE3& T_base_lidar, const SE3& T_start, const SE3& T_end,
+                     double min_range);
+
 }  // namespace sylva::odometry

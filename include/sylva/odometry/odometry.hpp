@@ -72,6 +72,7 @@ class LidarInertialOdometry {
   void update_state(const Prediction& prediction, const SE3& pose, double t_end);
 
   OdometryConfig config_;
+  bool integrate_samples_;  // config_.imu_integration, decided once (not a string compare per scan)
   SE3 T_base_lidar_, T_base_imu_;
   VoxelHashMap map_;
   AdaptiveThreshold adaptive_;

@@ -7,9 +7,6 @@
 
 namespace sylva::odometry {
 
-// Integer voxel coordinates of p for voxel size v: floor(p / v).
-Eigen::Vector3i voxel_of(const Eigen::Vector3d& p, double voxel_size);
-
 // Indices of the points with min_range <= |p| <= max_range (finite only), in input order.
 std::vector<std::size_t> range_filter_indices(const std::vector<Eigen::Vector3d>& points, double min_range,
                                               double max_range);

@@ -76,11 +76,11 @@ class ClassificationEvaluator : public Observer {
 // Voxel traversability accuracy of the map against the labelled points (report "map").
 class VoxelEvaluator : public Observer {
  public:
-  explicit VoxelEvaluator(const map::VdbMap& map) : map_(map) {}
+  explicit VoxelEvaluator(const map::VdbMap& map) : map_(map), votes_(map.config().voxel_size) {}
   void observe(const Frame& f) override;
   void finish(nlohmann::json&) override {}
   bool used() const { return labelled_scans_ > 0; }
-  eval::VoxelAccuracy evaluate(const std::vector<map::OccupiedVoxel>& occupied) const { return votes_.evaluate(map_, occupied); }
+  eval::VoxelAccuracy evaluate(const std::vector<map::OccupiedVoxel>& occupied) const { return votes_.evaluate(occupied); }
 
  private:
   const map::VdbMap& map_;

@@ -33,8 +33,10 @@ io::Image8 trajectory_figure(const Raster& traversability, const std::vector<Eig
 
 // DIR/figures/{traversability,occupancy,trajectory}.png from the VDB map's occupied voxels
 // (voxel_size in m) and the estimated trajectory (with the ground truth when given; no
-// trajectory.png when the estimate is empty).
+// trajectory.png when the estimate is empty). With `known` (the map), cells the map has seen but
+// holds nothing scored in are grey in the traversability figures, cells never seen black.
 void write_map_figures(const std::string& dir, const std::vector<map::OccupiedVoxel>& occupied, double voxel_size,
-                       const io::Trajectory& estimate, const std::optional<io::Trajectory>& truth);
+                       const io::Trajectory& estimate, const std::optional<io::Trajectory>& truth,
+                       const map::VdbMap* known = nullptr, double robot_height = 1.0);
 
 }  // namespace sylva::viz
