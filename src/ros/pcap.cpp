@@ -98,7 +98,7 @@ PcapContents read_pcap_udp(const std::string& bytes, const std::string& source) 
     dport = u.read<std::uint16_t>(2, Endian::Big);
     const std::uint16_t ulen = u.read<std::uint16_t>(4, Endian::Big);
     if (ulen < 8 || ulen > datagram.size()) throw Error("UDP length field is wrong in record " + std::to_string(out.frames), source);
-    out.datagrams.push_back({t, sport, dport, datagram.substr(8, ulen - 8)});
+    out.datagrams.push_back({t, sport, dport, datagram.substr(8, ulen - 8), f.read<std::uint32_t>(ip + 12, Endian::Big)});
   }
   out.incomplete = partial.size();
   return out;

@@ -12,6 +12,7 @@ struct UdpDatagram {
   double capture_time = 0.0;  // s, the capturing host's clock
   std::uint16_t src_port = 0, dst_port = 0;
   std::string payload;
+  std::uint32_t src_ip = 0;  // IPv4 source address (tells sensors sending to one port apart)
 };
 
 struct PcapContents {
