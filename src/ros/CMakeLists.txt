@@ -2,7 +2,11 @@ find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
 add_library(sylva_ros
   bag.cpp
-  ouster.cpp
+  ouster_find.cpp
+  ouster_metadata.cpp
+  ouster_packets.cpp
+  ouster_pcap.cpp
+  ouster_scans.cpp
   pcap.cpp
   recording_info.cpp
   result_bag.cpp
