@@ -27,6 +27,7 @@ CLI::App* add_common(CLI::App& app, const char* name, const char* help, const ch
   c->add_option("--lidar-topic", r.source.lidar_topic, "Bag: PointCloud2 topic (default: the only one)");
   c->add_option("--imu-topic", r.source.imu_topic, "Bag: Imu topic (default: the only one)");
   c->add_option("--meta", r.source.ouster_metadata, "Ouster pcap: sensor metadata .json (default: found beside it)");
+  c->add_option("--sensor", r.source.ouster_sensor, "Ouster pcap of several sensors: lidar UDP port, serial number or IPv4 address");
   c->add_option("--T-base-lidar", a.T_base_lidar, "LiDAR pose in the base frame 'x y z qx qy qz qw' (overrides the source's)");
   c->add_flag("--no-eval", a.no_eval, "No evaluation against the simulator's truth (what a robot runs)");
   return c;

@@ -23,11 +23,12 @@ namespace {
 int run_info(const ToolArgs& a) {
   if (ros::is_recording(a.info_input)) {  // bags and pcaps: sylva_ros
     if (!a.info_labels.empty()) throw Error("--labels applies to KITTI .bin scans only", a.info_labels);
-    const nlohmann::json info = ros::describe_recording(a.info_input, a.info_meta);
+    const nlohmann::json info = ros::describe_recording(a.info_input, a.info_meta, a.info_sensor);
     std::cout << (a.info_json ? info.dump(2) + "\n" : ros::format_recording_text(info));
     return 0;
   }
   if (!a.info_meta.empty()) throw Error("--meta applies to Ouster pcap files only", a.info_meta);
+  if (!a.info_sensor.empty()) throw Error("--sensor applies to Ouster pcap files only", a.info_sensor);
   io::InfoOptions opt;
   opt.labels = a.info_labels;
   const nlohmann::json info = io::describe(a.info_input, opt);
@@ -122,6 +123,7 @@ void add_info_convert(CLI::App& app, ToolArgs& a, ToolCommands& c) {
       ->required();
   c.info->add_option("--labels", a.info_labels, "SemanticKITTI .label file for a KITTI .bin scan");
   c.info->add_option("--meta", a.info_meta, "Ouster sensor metadata .json for a .pcap (default: found beside it)");
+  c.info->add_option("--sensor", a.info_sensor, "Ouster pcap of several sensors: lidar UDP port, serial number or IPv4 address (default: the metadata's)");
   c.info->add_flag("--json", a.info_json, "Print JSON");
   c.convert = app.add_subcommand("convert", "Convert between the formats io reads and writes");
   c.convert->add_option("IN", a.convert_in, "Input point cloud or trajectory")->required();

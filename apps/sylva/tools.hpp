@@ -9,7 +9,7 @@
 namespace sylva::app {
 
 struct ToolArgs {
-  std::string info_input, info_labels, info_meta;
+  std::string info_input, info_labels, info_meta, info_sensor;
   bool info_json = false;
   std::string convert_in, convert_out, convert_format;
   bool convert_ascii = false;

@@ -50,6 +50,7 @@ struct SourceInfo {
 struct SourceOptions {
   std::string lidar_topic, imu_topic;  // bags: default the only topic of each type
   std::string ouster_metadata;         // Ouster: default the .json beside the pcap
+  std::string ouster_sensor;           // Ouster: port, serial or address (ros::read_ouster_pcap)
   std::optional<SE3> T_base_lidar;     // overrides the source's extrinsic (--T-base-lidar)
   // A single scan file with one camera image (sylva fuse): the images the segmentation back end
   // reads and the calibration.
