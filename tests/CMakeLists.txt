@@ -84,7 +84,7 @@ foreach(t ${SYLVA_ROS_TESTS})
   add_dependencies(${name} sylva)  # some run the CLI
 endforeach()
 # The synthetic Ouster packet tests, with the packet writer they share (from the user manual).
-target_sources(test_ouster PRIVATE ros/ouster_writer.cpp ros/ouster_profiles_test.cpp)
+target_sources(test_ouster PRIVATE ros/ouster_writer.cpp ros/ouster_profiles_test.cpp ros/ouster_capture_test.cpp)
 # The independent check's npm packages, installed once into the build tree (tests/ros/js).
 set(SYLVA_ROS_JS_DIR ${CMAKE_BINARY_DIR}/ros-js)
 add_test(NAME ros_js_setup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/testing/npm_fixture.sh ros_js_setup
