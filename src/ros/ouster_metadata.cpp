@@ -54,7 +54,8 @@ class Fields {
     const json* sec = section(s);
     if (!sec) return nullptr;
     const auto it = sec->find(key);
-    return it == sec->end() || it->is_null() ? nullptr : &*it;
+    if (it == sec->end() || it->is_null() || (it->is_string() && it->get_ref<const std::string&>().empty())) return nullptr;
+    return &*it;  // null and "" are absent
   }
 
   std::optional<long long> integer(Sec s, const char* key) const {

@@ -180,7 +180,9 @@ OusterRecording read_ouster_pcap(const std::string& pcap_path, const OusterMetad
   const PacketLayout L = ouster::lidar_layout(m);
   const std::size_t imu_size = ouster::imu_packet_size(m);
   OusterRecording rec;
-  const Choice lidar = choose_lidar(cap, m, L, parse_sensor(sensor, m), rec, pcap_path);
+  const Selector sel = parse_sensor(sensor, m);
+  const Choice lidar = choose_lidar(cap, m, L, sel, rec, pcap_path);
+  const std::uint64_t imu_serial = lidar.serial ? lidar.serial : sel.serial;  // ACCEL32_GYRO32_NMEA packets carry it
   rec.lidar_port = lidar.port;
   rec.imu_port = choose_imu_port(cap, m, lidar, rec);
   const std::uint32_t imu_ip = choose_imu_source(cap, m, rec.imu_port, lidar);
@@ -199,7 +201,7 @@ OusterRecording read_ouster_pcap(const std::string& pcap_path, const OusterMetad
       }
     } else if (imu_size_ok && d.dst_port == rec.imu_port && (!imu_ip || d.src_ip == imu_ip)) {
       const std::uint64_t sn = ouster::imu_serial(m, d.payload);
-      if (lidar.serial && sn && sn != lidar.serial) ++rec.other_sensor_packets;
+      if (imu_serial && sn && sn != imu_serial) ++rec.other_sensor_packets;
       else {
         ++rec.imu_packets;
         ouster::read_imu(m, d.payload, rec.imu);

@@ -115,12 +115,14 @@ void format_pcap_text(const json& j, std::ostringstream& os) {
      << " IMU (port " << p["imu_port"].dump() << ")";
   if (p["other_sensor"] != 0) os << ", " << p["other_sensor"].dump() << " of other sensors or ports";
   if (p["damaged"] != 0) os << ", " << p["damaged"].dump() << " damaged";
-  os << "\n  scans: " << j["scans"].dump() << " (points:";
+  os << "\n  scans: " << j["scans"].dump();
+  const char* sep = " (points: ";
   for (const auto& s : j["scan_list"]) {
-    os << " " << s["points"].dump();
+    os << sep << s["points"].dump();
     if (s["partial"].get<bool>()) os << " [" << s["columns"].dump() << " columns]";
+    sep = " ";
   }
-  os << ")\n";
+  os << (j["scan_list"].empty() ? "\n" : ")\n");
   if (m["returns"] != 1) {
     std::size_t second = 0;
     for (const auto& s : j["scan_list"]) second += s["second_returns"].get<std::size_t>();
