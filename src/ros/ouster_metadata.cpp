@@ -50,12 +50,11 @@ class Fields {
     return s == Sec::Format ? std::string("data_format.") + key : std::string(key);
   }
 
+  // The field in its nested section, else where the flat layout keeps it (files that mix both).
   const json* find(Sec s, const char* key) const {
-    const json* sec = section(s);
-    if (!sec) return nullptr;
-    const auto it = sec->find(key);
-    if (it == sec->end() || it->is_null() || (it->is_string() && it->get_ref<const std::string&>().empty())) return nullptr;
-    return &*it;  // null and "" are absent
+    if (nested_)
+      if (const json* v = member(section(nested_name(s)), key)) return v;
+    return member(s == Sec::Format ? section("data_format") : s == Sec::ImuFormat ? section("imu_data_format") : &root_, key);
   }
 
   std::optional<long long> integer(Sec s, const char* key) const {
@@ -115,9 +114,14 @@ class Fields {
   }
 
  private:
-  const json* section(Sec s) const {
-    const char* key = nested_ ? nested_name(s) : s == Sec::Format ? "data_format" : s == Sec::ImuFormat ? "imu_data_format" : nullptr;
-    if (!key) return &root_;  // flat layout: at the top level
+  static const json* member(const json* sec, const char* key) {
+    if (!sec) return nullptr;
+    const auto it = sec->find(key);
+    if (it == sec->end() || it->is_null() || (it->is_string() && it->get_ref<const std::string&>().empty())) return nullptr;
+    return &*it;  // null and "" are absent
+  }
+
+  const json* section(const char* key) const {
     const auto it = root_.find(key);
     if (it == root_.end() || it->is_null()) return nullptr;
     if (!it->is_object()) fail(std::string(key) + " is not an object");
@@ -174,7 +178,7 @@ void read_identity(const Fields& f, OusterMetadata& m) {
   m.firmware = f.text(Sec::SensorInfo, "build_rev", f.text(Sec::SensorInfo, "image_rev"));
   m.lidar_mode = f.text(Sec::Config, "lidar_mode");
   m.serial = serial_of(f.find(Sec::SensorInfo, "prod_sn"));
-  m.init_id = std::uint32_t(f.integer_in(Sec::SensorInfo, "initialization_id", 0, (1 << 24) - 1, 0));
+  m.init_id = std::uint32_t(f.integer(Sec::SensorInfo, "initialization_id").value_or(0) & 0xffffff);  // 24 bits in packets
   m.udp_port_lidar = f.integer_in(Sec::Config, "udp_port_lidar", 0, 65535, 7502);
   m.udp_port_imu = f.integer_in(Sec::Config, "udp_port_imu", 0, 65535, 7503);
 }

@@ -165,11 +165,18 @@ bool stream_has_crc(const PcapContents& cap, const PacketLayout& L, const Choice
   return false;
 }
 
-void note_mismatch(const OusterMetadata& m, const PacketLayout& L, OusterRecording& rec) {
+// No lidar packet decoded: say what was expected and what the lidar port did carry.
+void note_mismatch(const PcapContents& cap, const OusterMetadata& m, const PacketLayout& L, OusterRecording& rec) {
   if (m.profile == OusterProfile::Off || rec.lidar_packets > 0) return;
+  std::map<std::size_t, std::size_t> sizes;  // on the metadata's lidar port
+  for (const UdpDatagram& d : cap.datagrams)
+    if (d.dst_port == m.udp_port_lidar) ++sizes[d.payload.size()];
+  std::string seen;
+  for (const auto& [size, count] : sizes) seen += (seen.empty() ? "" : ", ") + std::to_string(count) + " of " + std::to_string(size) + " bytes";
   rec.notes.push_back("no " + m.profile_name + " lidar packets (" + std::to_string(L.packet_size()) + " bytes for " +
                       std::to_string(m.pixels_per_column) + " beams x " + std::to_string(m.columns_per_packet) +
-                      " columns) in the capture" + (rec.bad_packets ? " (other sizes on the lidar port: is this its metadata?)" : ""));
+                      " columns) in the capture" +
+                      (seen.empty() ? "" : "; port " + std::to_string(m.udp_port_lidar) + " has " + seen + ": is this its metadata?"));
 }
 
 }  // namespace
@@ -213,7 +220,7 @@ OusterRecording read_ouster_pcap(const std::string& pcap_path, const OusterMetad
   rec.scans = scans.finish();
   rec.duplicate_columns = scans.duplicate_columns();
   if (cap.incomplete) rec.notes.push_back(std::to_string(cap.incomplete) + " datagrams miss an IPv4 fragment");
-  note_mismatch(m, L, rec);
+  note_mismatch(cap, m, L, rec);
   std::stable_sort(rec.imu.begin(), rec.imu.end(), [](const ImuSample& a, const ImuSample& b) { return a.t < b.t; });
   return rec;
 }
