@@ -51,6 +51,9 @@ endforeach()
 if(TARGET test_fault_injection)  # rewrites bags (a topic that stops)
   target_link_libraries(test_fault_injection PRIVATE sylva_ros)
 endif()
+if(TARGET test_runner)  # simulates its sequence through the library
+  target_link_libraries(test_runner PRIVATE sylva_sim)
+endif()
 if(TARGET test_source_matrix)  # writes a rosbag2 sqlite file of its own
   find_package(SQLite3 REQUIRED)
   target_link_libraries(test_source_matrix PRIVATE sylva_ros SQLite::SQLite3)
