@@ -43,4 +43,7 @@ echo "== 5. a RELLIS-3D Ouster scan with per-point time and ring =="
 "$SYLVA" info "$DATA/rellis3d/frame000104-1581624663_170.ply"
 "$SYLVA" convert "$DATA/rellis3d/frame000104-1581624663_170.ply" "$OUT/rellis_000104.pcd"
 echo
+echo "== 6. the traversability network on that real scan (scores per point in $OUT/rellis/scores/) =="
+"$SYLVA" --quiet classify "$DATA/rellis3d/frame000104-1581624663_170.ply" --out "$OUT/rellis"
+echo
 echo "sylva demo: outputs in $OUT/ (simulated sequence: $OUT/backpack-forest, full system: $OUT/run, see docs/formats.md)"
