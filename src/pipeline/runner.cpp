@@ -11,6 +11,11 @@
 #include "sylva/odometry/deskew.hpp"
 #include "sylva/pipeline/bounded_queue.hpp"
 
+#include <time.h>
+
+#include <oneapi/tbb/task_arena.h>
+#include <oneapi/tbb/task_scheduler_observer.h>
+
 namespace sylva::pipeline {
 namespace {
 
@@ -58,6 +63,50 @@ class ErrorSlot {
   std::atomic<bool> failed_{false};
 };
 
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e3 + double(t.tv_nsec) * 1e-6;
+}
+
+// A stage's own TBB arena and the CPU time its worker threads spend in it (entry to exit, the
+// spinning between tasks included): with the stage thread's own CPU inside process(), everything
+// the stage costs (report.json cpu_ms, issue 22).
+class StageArena : public tbb::task_scheduler_observer {
+ public:
+  StageArena() : tbb::task_scheduler_observer(arena_) {
+    arena_.initialize();
+    observe(true);
+  }
+  ~StageArena() override { observe(false); }
+  template <class F>
+  void execute(F&& f) { arena_.execute(std::forward<F>(f)); }
+  void on_scheduler_entry(bool worker) override {
+    if (worker) entered_ = thread_cpu_ms();
+  }
+  void on_scheduler_exit(bool worker) override {
+    if (worker) add(thread_cpu_ms() - entered_);
+  }
+  double worker_ms() const { return worker_ms_.load(); }
+
+ private:
+  void add(double ms) {
+    double v = worker_ms_.load();
+    while (!worker_ms_.compare_exchange_weak(v, v + ms)) {
+    }
+  }
+  tbb::task_arena arena_;
+  std::atomic<double> worker_ms_{0.0};
+  static thread_local double entered_;  // a worker is in one arena at a time
+};
+thread_local double StageArena::entered_ = 0.0;
+
 // One run's threads, queues and shared state: the reader, a worker per stage group, the observers.
 class RunThreads {
  public:
@@ -65,11 +114,13 @@ class RunThreads {
              std::vector<std::vector<Stage*>> groups, const std::vector<Observer*>& observers)
       : source_(source), cb_(cb), groups_(std::move(groups)), observers_(observers), gate_(cb.warning), gaps_(cb.warning) {
     for (std::size_t g = 0; g <= groups_.size(); ++g) queues_.push_back(std::make_unique<FrameQueue>(config.queue_capacity));
+    for (std::size_t s = 0; s < kStageCount; ++s) arenas_[s] = std::make_unique<StageArena>();
   }
 
   RunStats run(std::size_t frames) {
     stats_.frames_in_input = frames;
     const auto t_begin = clock_type::now();
+    const double cpu_begin = process_cpu_ms();
     std::thread reader([&] { guarded([&] { read(frames); }), queues_.front()->close(); });
     std::vector<std::thread> workers;
     for (std::size_t g = 0; g < groups_.size(); ++g)
@@ -79,6 +130,8 @@ class RunThreads {
     for (std::thread& t : workers) t.join();
     error_.rethrow();
     stats_.wall_s = std::chrono::duration<double>(clock_type::now() - t_begin).count();
+    stats_.cpu_ms_total = process_cpu_ms() - cpu_begin;
+    for (std::size_t s = 0; s < kStageCount; ++s) stats_.stage_cpu_ms[s] += arenas_[s]->worker_ms();
     stats_.skipped = gate_.report();
     stats_.imu_gap_frames = gaps_.frames();
     stats_.threads = groups_.size() + 2;
@@ -117,6 +170,7 @@ class RunThreads {
   // Scan k through the fault gate (bad scans: a warning and no frame), the IMU samples up to its
   // end, its camera images (one that cannot be read: a warning, the frame goes on without it).
   std::optional<Frame> read_frame(std::size_t k) {
+    const double cpu0 = thread_cpu_ms();
     Frame f;
     f.index = k;
     f.t_in = clock_type::now();
@@ -141,12 +195,18 @@ class RunThreads {
       stats_.images_unreadable.push_back(k);
     }
     f.ms[std::size_t(StageId::Read)] = std::chrono::duration<double, std::milli>(clock_type::now() - f.t_in).count();
+    stats_.stage_cpu_ms[std::size_t(StageId::Read)] += thread_cpu_ms() - cpu0;
     return f;
   }
 
   void work(std::size_t g) {
     while (std::optional<Frame> f = queues_[g]->pop()) {
-      for (Stage* s : groups_[g]) s->process(*f);
+      for (Stage* s : groups_[g]) {
+        const std::size_t id = std::size_t(s->id());
+        const double cpu0 = thread_cpu_ms();
+        arenas_[id]->execute([&] { s->process(*f); });
+        stats_.stage_cpu_ms[id] += thread_cpu_ms() - cpu0;  // this group's thread only writes its stages
+      }
       if (!queues_[g + 1]->push(std::move(*f))) break;
     }
   }
@@ -168,6 +228,7 @@ class RunThreads {
   ScanGate gate_;
   ImuGapWarning gaps_;
   std::size_t imu_next_ = 0;
+  std::array<std::unique_ptr<StageArena>, kStageCount> arenas_;
   RunStats stats_;
 };
 

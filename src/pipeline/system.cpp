@@ -256,6 +256,11 @@ json base_report(const SystemRequest& r, const SourceInfo& s, const RunStats& st
   j["hz"] = double(stats.processed) / stats.wall_s;
   j["wall_s"] = stats.wall_s;
   j["startup_s"] = startup_s;
+  // CPU per frame (ms, mean): what each stage costs on all the threads it uses (issue 22).
+  j["cpu_ms"] = json::object();
+  for (std::size_t k = 0; k < kStageCount; ++k)
+    if (stats.stage_cpu_ms[k] > 0.0) j["cpu_ms"][stage_name(StageId(k))] = {{"mean", stats.stage_cpu_ms[k] / double(stats.processed)}};
+  j["cpu_ms"]["total"] = {{"mean", stats.cpu_ms_total / double(stats.processed)}};
   j["pipeline"] = {{"threads", stats.threads},
                    {"queue_capacity", r.config.runner.queue_capacity},
                    {"queue_high_water", stats.queue_high_water}};

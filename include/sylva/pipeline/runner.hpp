@@ -5,6 +5,7 @@
 // their own. Threads: odometry (pose stage, re-deskew) | fusion + classification | mapping + grid.
 // A stage is called from one thread only, in frame order; an exception in any thread stops the run
 // and is rethrown by run().
+#include <array>
 #include <atomic>
 #include <cstddef>
 #include <functional>
@@ -37,6 +38,10 @@ struct RunStats {
   std::vector<std::size_t> images_unreadable;  // frames whose camera image could not be read (they go on without)
   bool interrupted = false;
   double wall_s = 0.0;     // from the first read to the last observer
+  // CPU time (ms) over the run: per stage, its thread and the TBB workers in its arena (the Read
+  // slot: the reader thread); in all, the whole process (observers and idle spinning included).
+  std::array<double, kStageCount> stage_cpu_ms{};
+  double cpu_ms_total = 0.0;
   std::size_t threads = 0;
   nlohmann::json queue_high_water;  // per queue, named by the stage it feeds
 };
