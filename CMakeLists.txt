@@ -19,6 +19,22 @@ endif()
 option(SYLVA_BUILD_TESTS "Build unit tests" ON)
 option(SYLVA_BUILD_BENCH "Build benchmarks" ON)
 option(SYLVA_SANITIZE "Build with ASan + UBSan" OFF)
+# The Python package (issue 25, python/): on where Debian's pybind11-dev is installed. The module is a
+# shared object that links the static sylva libraries, so they are compiled position-independent.
+# The interpreter is Debian's /usr/bin/python3 (its numpy and pytest), not a pyenv shim earlier on
+# PATH; -DPython_EXECUTABLE=.venv/bin/python builds for another one.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the sylva package")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+if(NOT SYLVA_SANITIZE)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+include(CMakeDependentOption)
+cmake_dependent_option(SYLVA_BUILD_PYTHON "Build the Python package (python/)" ON "pybind11_FOUND;NOT SYLVA_SANITIZE" OFF)
+if(SYLVA_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(SYLVA_SANITIZE)
@@ -65,6 +81,9 @@ add_subdirectory(src/viz)
 add_subdirectory(src/pipeline)
 add_subdirectory(apps/sylva)
 add_subdirectory(web)
+if(SYLVA_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(SYLVA_BUILD_TESTS)
   enable_testing()

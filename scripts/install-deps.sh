@@ -26,6 +26,10 @@ PACKAGES=(
   libsqlite3-dev libzstd-dev liblz4-dev libpng-dev zlib1g-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev liboctomap-dev
+  # the Python package (issue 25): pybind11 bindings, NumPy, pytest, for Debian's /usr/bin/python3;
+  # venv + pip + setuptools + wheel for `pip install --no-build-isolation ./python` into a venv
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest
+  python3-venv python3-pip python3-setuptools python3-wheel
   # the viewer's end-to-end browser test (issue 11, test_viz_browser; node/npm are the machine's)
   chromium
 )
