@@ -4,22 +4,40 @@ JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 DATA ?= ../shared/data
 export CCACHE_DIR ?= $(HOME)/.ccache
+# The Python package's interpreter (issue 25): Debian's, with its numpy and pytest (a pyenv shim
+# earlier on PATH has neither); PYTHON=.venv/bin/python builds and installs for a venv instead.
+PYTHON ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || command -v python3)
 
-.PHONY: deps configure build test demo bench asan fuzz fuzz-configure sanitize-test clean
+.PHONY: deps configure build test python python-test demo bench asan fuzz fuzz-configure sanitize-test clean
 
 deps:
 	@bash scripts/install-deps.sh
 
 configure: deps
 	@if [ ! -f $(BUILD_DIR)/build.ninja ]; then \
-	  cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS); fi
+	  cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython_EXECUTABLE=$(PYTHON) $(CMAKE_FLAGS); fi
 
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
 test: build
-	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -E '^python_tests$$'
+	@$(MAKE) --no-print-directory python-test
 	@$(MAKE) --no-print-directory sanitize-test
+
+# The Python package (issue 25): `make python` builds the module and installs the package into
+# $(PYTHON)'s site-packages (Debian's /usr/bin/python3: /usr/local/lib/python3.11/dist-packages;
+# a venv's python: the venv). python-test runs the pytest suite against the build tree (the module
+# in $(BUILD_DIR)/python, the CLI beside it); ctest runs the same suite as python_tests.
+python: configure
+	@cmake -S . -B $(BUILD_DIR) -DPython_EXECUTABLE=$(PYTHON) >/dev/null
+	@cmake --build $(BUILD_DIR) -j $(JOBS) --target _sylva sylva
+	@cmake --install $(BUILD_DIR) --component python
+	@cd / && $(PYTHON) -c "import sylva; print('sylva', sylva.__version__, 'for $(PYTHON):', sylva.__path__[0])"
+
+python-test: build
+	@PYTHONPATH=$(abspath $(BUILD_DIR))/python SYLVA_CLI=$(abspath $(BUILD_DIR))/sylva SYLVA_SHARED_DATA=$(DATA) \
+	  PYTHONDONTWRITEBYTECODE=1 $(PYTHON) -m pytest -p no:cacheprovider python/tests
 
 # Issue 12: one clang build (CMakePresets.json: fuzz) with ASan + UBSan builds the libFuzzer targets
 # and SANITIZE_TESTS (tests that run the CLI would pull the libtorch-heavy binary into it); ctest runs
