@@ -151,7 +151,9 @@ void bind_odometry(py::module_& m) {
           py::arg("points"), py::arg("times") = py::none(), py::arg("imu") = py::none(), py::arg("stamp") = 0.0,
           "Registers one scan: points N x 3 (LiDAR frame) or a sylva.Frame / sylva.Cloud; times per point (s after "
           "stamp); imu the samples since the previous call (M x 7: t, acc, gyro, or a dict {t, acc, gyro}). Returns a "
-          "Registration (np.asarray(r) is the 4 x 4 base pose at scan end). Releases the GIL.")
+          "Registration (np.asarray(r) is the 4 x 4 base pose at scan end). Arrays are used as given; the runner's "
+          "scan gate (non-finite points dropped, scans under 100 points skipped) is what sylva.open's Frames went "
+          "through. Releases the GIL.")
       .def_property_readonly("poses", [](const Odometry& o) {
         std::lock_guard lock(o.mutex());
         return to_matrices(o.lio().poses());
@@ -272,8 +274,13 @@ py::dict query_box(const PyMap& pm, py::handle lo_obj, py::handle hi_obj) {
     py::gil_scoped_release nogil;
     std::lock_guard lock(pm.mutex);
     const map::VdbMap& m = pm.map;
-    const Eigen::Vector3i a = m.key(lo), b = m.key(hi);
-    const Eigen::Array3d span = (b - a).cast<double>().array() + 1.0;
+    // Keys as VdbMap::key (floor(p / voxel_size)), clamped to the int range a box can mean.
+    const auto key = [&](const Eigen::Vector3d& p) {
+      const Eigen::Array3d k = (p / m.config().voxel_size).array().floor().max(-double(1 << 30)).min(double(1 << 30));
+      return Eigen::Vector3i(k.cast<int>().matrix());
+    };
+    const Eigen::Vector3i a = key(lo), b = key(hi);
+    const Eigen::Array3d span = b.cast<double>().array() - a.cast<double>().array() + 1.0;
     const double cells = span.prod();
     const auto add = [&](const Eigen::Vector3i& k, std::int16_t l) {
       const Eigen::Vector3d c = m.center(k);
@@ -411,6 +418,13 @@ py::array_t<float> unwrapped(const grid::GridMap& m, int layer) {
   return adopt(std::move(v), {py::ssize_t(m.size()), py::ssize_t(m.size())});
 }
 
+// A window position the grid's int lattice can hold (move_to loops over the cells it shifts).
+Eigen::Vector2d grid_xy(const PyGrid& g, const Eigen::Vector2d& xy, const char* what) {
+  if (!xy.allFinite() || (xy.array().abs() / g.grid.map().resolution()).maxCoeff() > double(1 << 30))
+    throw Error(std::string(what) + " must be finite and within the grid's lattice (|x| / resolution < 2^30)");
+  return xy;
+}
+
 void bind_grid(py::module_& m) {
   py::class_<PyGrid>(m, "SemanticGrid",
                      "The semantic-geometric grid of Overcoming Nature §IV (grid::SemanticGrid): a robot-centred "
@@ -445,6 +459,7 @@ void bind_grid(py::module_& m) {
           "update",
           [](PyGrid& g, py::handle base) {
             const Eigen::Vector3d b = to_vec3(base, "base_position");
+            grid_xy(g, b.head<2>(), "base_position");
             py::gil_scoped_release nogil;
             std::lock_guard lock(g.mutex);
             g.grid.update(b);
@@ -454,8 +469,9 @@ void bind_grid(py::module_& m) {
           "move_to",
           [](PyGrid& g, py::handle xy) {
             const std::vector<double> v = to_vector<double>(xy, "xy", 2);
+            const Eigen::Vector2d p = grid_xy(g, Eigen::Vector2d(v[0], v[1]), "xy");
             std::lock_guard lock(g.mutex);
-            g.grid.map().move_to(Eigen::Vector2d(v[0], v[1]));
+            g.grid.map().move_to(p);
           },
           py::arg("xy"), "Recentres the window on the cell holding xy (world m) without an update.")
       .def(

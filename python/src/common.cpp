@@ -22,7 +22,9 @@ std::vector<Eigen::Vector3d> to_points(py::handle obj, const char* what) {
 
 Eigen::Vector3d to_vec3(py::handle obj, const char* what) {
   const std::vector<double> v = to_vector<double>(obj, what, 3);
-  return Eigen::Vector3d(v[0], v[1], v[2]);
+  const Eigen::Vector3d p(v[0], v[1], v[2]);
+  if (!p.allFinite()) throw Error(std::string(what) + " must be finite");
+  return p;
 }
 
 std::vector<ImuSample> to_imu(py::handle obj) {

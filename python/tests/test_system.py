@@ -96,5 +96,16 @@ def test_bad_input_is_valueerror_not_a_crash(sequence, tmp_path):
         sylva.run(str(sequence), str(tmp_path / "r"), command="nope")
     with pytest.raises(ValueError):
         sylva.Odometry(T_base_lidar=np.eye(3))
+    grid = sylva.SemanticGrid(robot_height=1.0)
+    for bad in ([np.nan, 0, 0], [1e300, 0, 0]):
+        with pytest.raises(ValueError):
+            grid.update(bad)
+    with pytest.raises(ValueError):
+        grid.move_to([np.inf, 0])
+    vdb = sylva.VdbMap()
+    vdb.integrate(np.random.default_rng(1).random((100, 3)) + [1, 0, 0], [0, 0, 0])
+    assert len(vdb.query_box([-1e12] * 3, [1e12] * 3)["keys"]) == vdb.num_known
+    with pytest.raises(ValueError):
+        vdb.integrate(np.zeros((3, 3)), [np.nan, 0, 0])
     with pytest.raises(IndexError):
         sylva.open(str(sequence)).read_scan(10**6)
