@@ -69,10 +69,12 @@ fuzz: fuzz-configure
 demo: build
 	@bash scripts/demo.sh $(BUILD_DIR)/sylva $(DATA)
 
-# Ends with the map's OctoMap comparison line (issue 6): vdb_vs_octomap speedup=... agreement=...
+# Ends with the map's OctoMap comparison line (issue 6): vdb_vs_octomap speedup=... agreement=...,
+# then the full system (issue 22): pipeline hz=... cpu_ms_per_frame=... busy_hz=... (one core kept busy)
 bench: build
 	@$(BUILD_DIR)/bench/sylva_bench --benchmark_min_time=0.2
 	@$(BUILD_DIR)/bench/sylva_bench_map --frames 10 --skip 20
+	@$(BUILD_DIR)/bench/sylva_bench_pipeline --frames 300
 
 # Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (CMakePresets.json: asan).
 asan: deps

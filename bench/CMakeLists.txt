@@ -32,3 +32,8 @@ add_executable(sylva_bench_learning bench_learning.cpp)
 target_link_libraries(sylva_bench_learning PRIVATE sylva_learning sylva_sim sylva_io TBB::tbb)
 target_compile_definitions(sylva_bench_learning PRIVATE SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}"
                                                         SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The full system's rate, CPU per frame and rate with one core busy (issue 22): the `pipeline` line of make bench.
+add_executable(sylva_bench_pipeline bench_pipeline.cpp)
+target_link_libraries(sylva_bench_pipeline PRIVATE sylva_pipeline sylva_sim)
+target_compile_definitions(sylva_bench_pipeline PRIVATE SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
