@@ -9,7 +9,8 @@
 #include "sylva/core/config.hpp"
 #include "sylva/io/cloud_io.hpp"
 #include "sylva/learning/labels.hpp"
-#include "sylva/map/scan_input.hpp"
+#include "sylva/core/classes.hpp"
+#include "sylva/odometry/deskew.hpp"
 #include "sylva/odometry/deskew.hpp"
 #include "sylva/pipeline/scan_gate.hpp"
 
@@ -149,12 +150,12 @@ class FrameIterator {
       flush_warnings();
       if (!admitted) continue;
       f.scan = std::move(*admitted);
-      std::tie(f.t_start, f.t_end) = map::scan_time_span(f.scan);
+      std::tie(f.t_start, f.t_end) = scan_time_span(f.scan);
       const std::vector<ImuSample>& imu = source_->imu();
       while (imu_next_ < imu.size() && imu[imu_next_].t <= f.t_end + 1e-9) f.imu.push_back(imu[imu_next_++]);
       if (const auto& gt = source_->info().truth.base_trajectory; gt && !gt->empty()) {
-        f.truth_start = map::pose_at(gt->stamps, gt->poses, f.t_start);
-        f.truth_end = map::pose_at(gt->stamps, gt->poses, f.t_end);
+        f.truth_start = io::pose_at(*gt, f.t_start);
+        f.truth_end = io::pose_at(*gt, f.t_end);
       }
       return f;
     }
@@ -190,7 +191,7 @@ py::tuple deskew(py::handle scan_obj, py::object poses, py::object T_end_obj, py
   const PointCloud* scan = cloud_of(scan_obj);
   if (!scan) throw Error("deskew needs a sylva.Frame or a sylva.Cloud (points with times and stamp)");
   const Frame* frame = py::isinstance<Frame>(scan_obj) ? &scan_obj.cast<Frame&>() : nullptr;
-  auto [t_start, t_end] = map::scan_time_span(*scan);
+  auto [t_start, t_end] = scan_time_span(*scan);
   SE3 T_start, T_end;
   if (poses.is_none()) {  // the frame's truth poses (pipeline OdometryStage::trajectory with --poses gt)
     if (!frame || !frame->truth_start || !frame->truth_end)
@@ -378,7 +379,9 @@ void bind_io(py::module_& m) {
         }
         std::vector<SE3> p;
         for (py::ssize_t k = 0; k < a.shape(0); ++k) p.push_back(to_se3(a[py::int_(k)], "poses[k]"));
-        return to_matrix(map::pose_at(s, p, t));
+        io::Trajectory traj;
+        traj.stamps = s, traj.poses = std::move(p);
+        return to_matrix(io::pose_at(traj, t));
       },
       py::arg("stamps"), py::arg("poses"), py::arg("t"), "Pose at t by se(3) interpolation (held at the ends).");
   m.def(
@@ -387,7 +390,7 @@ void bind_io(py::module_& m) {
         const std::vector<std::uint16_t> l = to_vector<std::uint16_t>(labels, "labels");
         std::vector<float> s(l.size(), std::numeric_limits<float>::quiet_NaN());
         for (std::size_t i = 0; i < l.size(); ++i)
-          if (const auto t = learning::traversability_target(l[i])) s[i] = *t;
+          if (const auto t = traversability_target(l[i])) s[i] = *t;
         return adopt(std::move(s));
       },
       py::arg("labels"), "Traversability targets of sylva classes (NaN: no score), what `--scores labels` fuses.");

@@ -285,7 +285,7 @@ py::dict query_box(const PyMap& pm, py::handle lo_obj, py::handle hi_obj) {
     const auto add = [&](const Eigen::Vector3i& k, std::int16_t l) {
       const Eigen::Vector3d c = m.center(k);
       keys.push_back(k), centers.push_back(c);
-      p_occ.push_back(float(map::probability(double(l) / map::kLogOddsScale)));
+      p_occ.push_back(float(sylva::probability(double(l) / map::kLogOddsScale)));
       const std::optional<double> t = m.traversability_probability(c);
       p_trav.push_back(t ? float(*t) : std::numeric_limits<float>::quiet_NaN());
       state.push_back(std::uint8_t(m.state(k)));
