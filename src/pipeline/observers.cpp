@@ -90,7 +90,10 @@ void ClassificationEvaluator::finish(json& report) {
   for (int c = 0; c < 4; ++c) iou[learning::label4_name(c)] = num(metrics_.iou(c));
   report["classification"] = {{"miou", num(metrics_.miou())},
                               {"iou", iou},
-                              {"traversability_accuracy", num(metrics_.traversability_accuracy())}};
+                              {"traversability_accuracy", num(metrics_.traversability_accuracy())},
+                              {"non_traversable_recall", num(metrics_.non_traversable_recall())},
+                              {"ece", num(metrics_.ece())},
+                              {"ece_binary", num(metrics_.ece_binary())}};
 }
 
 void VoxelEvaluator::observe(const Frame& f) {
