@@ -143,6 +143,11 @@ void add_simulate_eval(CLI::App& app, ToolArgs& a, ToolCommands& c) {
   c.simulate->add_flag("--camera", s.camera, "Also render camera images and class images");
   c.simulate->add_option("--lidar", s.lidar, "Override the preset's LiDAR model")->check(CLI::IsMember(sim::lidar_model_names()));
   c.simulate->add_flag("--loop", s.loop, "Drive the trail there and back for the whole run (long runs that revisit the area)");
+  c.simulate->add_option("--mount-height", s.mount_height_m, "LiDAR height above the ground under the base, m (default: the preset's)")
+      ->check(CLI::Range(0.1, 10.0));
+  c.simulate->add_option("--mount-pitch", s.mount_pitch_deg, "LiDAR pitched down by this angle, degrees")->check(CLI::Range(-30.0, 30.0));
+  c.simulate->add_option("--self-returns", s.self_returns, "Returns from the robot's body: 1 on, 0 off (default: the preset's)")
+      ->check(CLI::IsMember({0, 1}));
   CLI::App* eval = app.add_subcommand("eval", "Metrics against ground truth");
   eval->require_subcommand(1);
   c.eval_trajectory = eval->add_subcommand("trajectory", "ATE and RPE, evo-compatible (docs/RESULTS.md)");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -79,12 +80,53 @@ struct Beam {  // per-sweep constants of the ray caster
   const LidarModel& m;
   double cos_half, sin_half;  // half the divergence, for the edge ray
   bool mixed;
+  const SelfBody* body;  // may be null
 };
+
+// Nearest entry of the sensor-frame ray along unit d into a body box (slab test in the base frame),
+// infinity when it misses every box. A ray starting inside a box hits it at range 0.
+double body_range(const SelfBody& b, const Eigen::Vector3d& d) {
+  const Eigen::Vector3d o = b.T_base_lidar.translation(), v = b.T_base_lidar.rotation() * d;
+  double best = std::numeric_limits<double>::infinity();
+  for (const BodyBox& box : b.boxes) {
+    double t0 = 0, t1 = best;
+    for (int a = 0; a < 3 && t0 <= t1; ++a) {
+      if (std::abs(v[a]) < 1e-12) {
+        if (o[a] < box.lo[a] || o[a] > box.hi[a]) t0 = 1, t1 = 0;
+        continue;
+      }
+      double ta = (box.lo[a] - o[a]) / v[a], tb = (box.hi[a] - o[a]) / v[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+    }
+    if (t0 <= t1) best = t0;
+  }
+  return best;
+}
+
+// A return from the robot's own body at range r (normal: the box face is not tracked; a diffuse
+// 0.7 incidence factor stands in for it).
+bool body_return(const Beam& b, const Eigen::Vector3d& d, double r, Rng& rng, Return& out) {
+  if (r < b.m.min_range) return false;  // blocked, no echo
+  if (b.m.dropout > 0 && rng.uniform() < b.m.dropout) return false;
+  const double range = r + b.m.range_noise_std * rng.normal();
+  if (range < b.m.min_range) return false;
+  const double refl = b.body->reflectivity * 0.7;
+  out.p = range * d;
+  out.intensity = float(std::round(255.0 * std::min(1.0, refl)));
+  out.label = 0;
+  out.valid = true;
+  return true;
+}
 
 // One beam along sensor-frame direction d; false for a no-return.
 bool cast_beam(const Beam& b, const Firing& f, const Eigen::Vector3d& d, Rng& rng, Return& out) {
   const Eigen::Vector3d dw = f.R * d;
   const Hit h = b.scene.intersect(f.o, dw, b.m.max_range);
+  if (b.body) {
+    const double rb = body_range(*b.body, d);
+    if (rb < b.m.max_range && (!h.hit || rb < h.range)) return body_return(b, d, rb, rng, out);
+  }
   // Something closer than min_range still blocks the beam: no return, not see-through.
   if (!h.hit || h.range < b.m.min_range) return false;
   if (b.m.dropout > 0 && rng.uniform() < b.m.dropout) return false;
@@ -136,7 +178,7 @@ Eigen::Vector3d livox_direction(double t, int k, int n, double el_mid, double ba
 
 }  // namespace
 
-std::vector<std::string> lidar_model_names() { return {"vlp16", "os1-64", "os1-128", "xt32", "mid360"}; }
+std::vector<std::string> lidar_model_names() { return {"vlp16", "os1-64", "os1-64-2048", "os1-128", "xt32", "mid360"}; }
 
 LidarModel lidar_model(const std::string& name) {
   LidarModel m;
@@ -151,12 +193,13 @@ LidarModel lidar_model(const std::string& name) {
     m.min_range = 0.5, m.max_range = 100.0;
     m.range_noise_std = 0.03;
     m.beam_divergence_rad = 0.003;
-  } else if (name == "os1-64") {
+  } else if (name == "os1-64" || name == "os1-64-2048") {
     // Ouster OS1-64 (gen 1 / rev C): 33.2 deg vertical FOV, beams ~0.53 deg apart
-    // (design beam_altitude_angles +16.6..-16.6; here exactly uniform), 1024 x 10 Hz,
-    // 0.3-120 m, precision a few cm (0.03 m 1 sigma), beam divergence 0.18 deg FWHM.
+    // (design beam_altitude_angles +16.6..-16.6; here exactly uniform), 1024 x 10 Hz (or the
+    // 2048 x 10 mode RELLIS-3D recorded in), 0.3-120 m, precision a few cm (0.03 m 1 sigma),
+    // beam divergence 0.18 deg FWHM.
     m.elevation_deg = linspace(-16.6, 16.6, 64);
-    m.columns = 1024;
+    m.columns = name == "os1-64" ? 1024 : 2048;
     m.min_range = 0.3, m.max_range = 120.0;
     m.range_noise_std = 0.03;
     m.beam_divergence_rad = 0.18 * kDeg;
@@ -199,7 +242,8 @@ LidarModel lidar_model(const std::string& name) {
 }
 
 PointCloud simulate_scan(const Scene& scene, const LidarModel& model,
-                         const std::function<SE3(double)>& sensor_pose, double t_start, std::uint64_t seed) {
+                         const std::function<SE3(double)>& sensor_pose, double t_start, std::uint64_t seed,
+                         const SelfBody* body) {
   if (model.rate_hz <= 0) throw Error("lidar rate_hz must be positive", model.name);
   if (model.min_range < 0 || model.max_range <= model.min_range)
     throw Error("lidar needs 0 <= min_range < max_range", model.name);
@@ -227,7 +271,7 @@ PointCloud simulate_scan(const Scene& scene, const LidarModel& model,
   const double band = livox ? (model.elevation_deg.back() - model.elevation_deg.front()) / (rings - 1) : 0.0;
 
   const Beam beam{scene, model, std::cos(0.5 * model.beam_divergence_rad), std::sin(0.5 * model.beam_divergence_rad),
-                  model.beam_divergence_rad > 0};
+                  model.beam_divergence_rad > 0, body && !body->boxes.empty() ? body : nullptr};
   // The generators depend on (seed, t_start, block) only: no thread-count dependence,
   // and a fixed seed still gives fresh noise in every sweep.
   const std::uint64_t sweep_key = splitmix64(seed ^ splitmix64(std::bit_cast<std::uint64_t>(t_start)));

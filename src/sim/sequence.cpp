@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <random>
 
 #include "sylva/core/error.hpp"
@@ -137,6 +138,7 @@ void write_footprint(const fs::path& tmp, const PlatformTrajectory& traj, const 
 void write_frames(const fs::path& tmp, Scene& scene, const LidarModel& lidar, const PlatformTrajectory& traj,
                   const Preset& p, const SimulateOptions& opt, SimulateSummary& sum,
                   const std::function<void(int, int)>& progress) {
+  SelfBody body{p.self_returns ? p.body : std::vector<BodyBox>{}, p.T_base_lidar};
   const std::string dir = tmp.string();
   const double period = 1.0 / lidar.rate_hz;
   std::vector<double> scan_end_t;
@@ -148,7 +150,7 @@ void write_frames(const fs::path& tmp, Scene& scene, const LidarModel& lidar, co
     const double ts = k * period;
     scene.set_time(ts + 0.5 * period);
     auto t0 = std::chrono::steady_clock::now();
-    const PointCloud cloud = simulate_scan(scene, lidar, sensor_pose, ts, stream_seed(opt.seed, 1000 + k));
+    const PointCloud cloud = simulate_scan(scene, lidar, sensor_pose, ts, stream_seed(opt.seed, 1000 + k), &body);
     sum.lidar_s += seconds_since(t0);
     io::write_sequence_scan(dir, k, cloud);
     sum.points += cloud.size();
@@ -238,68 +240,135 @@ io::SequenceMeta sequence_meta(const Preset& p, const SimulateOptions& opt, cons
 
 }  // namespace
 
+namespace {
+
+BodyBox box(double x0, double x1, double y0, double y1, double z0, double z1) {
+  return {Eigen::Vector3d(x0, y0, z0), Eigen::Vector3d(x1, y1, z1)};
+}
+
+// Walking operator with a Hesai XT32 on a backpack (D4.4 Frontier): bobbing gait, fast yaw.
+void backpack_forest(Preset& p) {
+  p.platform = Platform::Backpack;
+  p.world.stems_per_ha = 800;
+  p.world.shrubs_per_ha = 500;
+  p.world.grass_cover = 0.3;
+  p.trajectory.speed_mps = 1.2;
+  p.trajectory.base_height_m = 1.5;
+  p.trajectory.bob_amplitude_m = 0.03;
+  p.trajectory.bob_frequency_hz = 1.8;
+  p.trajectory.yaw_sway_amplitude_rad = 0.08;
+  p.trajectory.yaw_sway_frequency_hz = 0.9;
+  p.trajectory.max_yaw_rate = 1.5;
+  p.lidar = "xt32";
+  p.imu_rate_hz = 400.0;
+  p.T_base_lidar = pose(0.0, 0.0, 0.35, 0.0, 0.0, 0.0);
+  p.T_base_imu = pose(-0.05, 0.02, 0.25, 0.0, 0.0, 0.0);
+  p.T_base_camera = forward_camera(0.1, 0.0, 0.2, 0.25);
+  p.robot_height_m = 1.9;
+  p.footprint_length_m = 0.5;
+  p.footprint_width_m = 0.5;
+  // The pack and the operator's head in front of it.
+  p.body = {box(-0.3, 0.0, -0.2, 0.2, -0.5, 0.25), box(0.05, 0.3, -0.1, 0.1, 0.0, 0.25)};
+}
+
+// Wheeled robot on a trail with grass, bushes and overhanging branches (Overcoming Nature Warthog):
+// Ouster OS1-64 on a mast, front camera.
+void ugv_trail(Preset& p) {
+  p.platform = Platform::Ugv;
+  p.world.stems_per_ha = 450;
+  p.world.shrubs_per_ha = 600;
+  p.world.grass_cover = 0.5;
+  p.world.overhanging_branches_per_100m = 12;
+  p.world.walking_person = true;
+  p.trajectory.speed_mps = 1.5;
+  p.trajectory.base_height_m = 0.3;
+  p.trajectory.max_yaw_rate = 0.6;
+  p.lidar = "os1-64";
+  p.imu_rate_hz = 400.0;
+  p.T_base_lidar = pose(0.25, 0.0, 0.75, 0.0, 0.0, 0.0);
+  p.T_base_imu = pose(0.05, -0.03, 0.15, 0.0, 0.0, 0.0);
+  p.T_base_camera = forward_camera(0.55, 0.0, 0.55, 0.15);
+  p.robot_height_m = 1.1;
+  p.world.trail_clearance_m = p.robot_height_m + 0.1;  // the trail is cut for this robot
+  p.footprint_length_m = 1.5;
+  p.footprint_width_m = 1.2;
+  p.body = {box(-0.7, 0.7, -0.55, 0.55, -0.15, 0.3), box(0.15, 0.35, -0.06, 0.06, 0.3, 0.62)};  // chassis, mast
+}
+
+// Slow heavy forestry machine, OS1-128 mounted high on the cabin.
+void harvester(Preset& p) {
+  p.platform = Platform::Harvester;
+  p.world.stems_per_ha = 1000;
+  p.world.trail_width_m = 4.5;
+  p.trajectory.speed_mps = 0.6;
+  p.trajectory.base_height_m = 0.8;
+  p.trajectory.max_yaw_rate = 0.3;
+  p.lidar = "os1-128";
+  p.imu_rate_hz = 200.0;
+  p.T_base_lidar = pose(0.5, 0.0, 3.2, 0.0, 0.0, 0.0);
+  p.T_base_imu = pose(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
+  p.T_base_camera = forward_camera(1.0, 0.0, 2.8, 0.3);
+  p.robot_height_m = 3.5;
+  p.footprint_length_m = 7.0;
+  p.footprint_width_m = 2.8;
+  // Frame, cabin, the crane's boom ahead.
+  p.body = {box(-3.0, 3.5, -1.4, 1.4, -0.3, 0.6), box(-0.8, 1.2, -1.1, 1.1, 0.6, 3.0), box(1.5, 4.5, -0.25, 0.25, 2.2, 2.6)};
+}
+
+// Issue 20: a Warthog on a dirt trail through a meadow (tall grass, bushes, a few trees, a tree line
+// 15-40 m away, sky above), an OS1-64 in 2048-column mode on top (1.45 m above the ground) with
+// its own equipment rack behind it in view: what the RELLIS-3D scans show.
+void ugv_meadow(Preset& p) {
+  ugv_trail(p);
+  p.world.size_m = 110.0;  // one trail (a crossing one starts at 120 m)
+  p.world.max_slope_deg = 15.0;
+  p.world.relief_amplitude_m = 2.5;
+  p.world.stems_per_ha = 500;
+  p.world.open_band_m = 24.0;
+  p.world.open_stems_per_ha = 12;
+  p.world.shrubs_per_ha = 350;
+  p.world.grass_cover = 0.9;
+  p.world.grass_height_m = 0.55;
+  p.world.grass_density = 5.0;
+  p.world.grass_full_m = 30.0;
+  p.world.overhanging_branches_per_100m = 0;
+  p.world.deadwood_per_ha = 10;
+  p.lidar = "os1-64-2048";
+  p.T_base_lidar = pose(0.1, 0.0, 1.15, 0.0, 0.0, 0.0);
+  p.body = {box(-0.7, 0.7, -0.55, 0.55, -0.15, 0.35), box(-1.65, -0.9, -0.2, 1.35, 0.7, 1.55)};  // chassis, rear rack
+  p.self_returns = true;
+}
+
+// SimulateOptions' mounting (issue 20): height above the ground under the base, pitch, and the
+// body cut below the sensor where it would enclose it (a lower mount sits on the chassis).
+void apply_mounting(Preset& p, const SimulateOptions& opt) {
+  if (opt.self_returns >= 0) p.self_returns = opt.self_returns > 0;
+  if (opt.mount_height_m == 0.0 && opt.mount_pitch_deg == 0.0) return;
+  Eigen::Vector3d t = p.T_base_lidar.translation();
+  if (opt.mount_height_m != 0.0) {
+    if (opt.mount_height_m < 0.1) throw Error("mount height must be at least 0.1 m");
+    t.z() = opt.mount_height_m - p.trajectory.base_height_m;
+  }
+  p.T_base_lidar = SE3(p.T_base_lidar.so3() * SO3::from_rpy(0.0, opt.mount_pitch_deg * std::numbers::pi / 180.0, 0.0), t);
+  std::vector<BodyBox> kept;
+  for (BodyBox b : p.body) {
+    const bool under = t.x() > b.lo.x() - 0.1 && t.x() < b.hi.x() + 0.1 && t.y() > b.lo.y() - 0.1 && t.y() < b.hi.y() + 0.1;
+    if (under && b.hi.z() > t.z() - 0.1) b.hi.z() = t.z() - 0.1;
+    if (b.hi.z() > b.lo.z()) kept.push_back(b);
+  }
+  p.body = kept;
+}
+
+}  // namespace
+
 Preset preset(const std::string& name) {
   Preset p;
   p.name = name;
-  if (name == "backpack-forest") {
-    // Walking operator with a Hesai XT32 on a backpack (D4.4 Frontier): bobbing gait, fast yaw.
-    p.platform = Platform::Backpack;
-    p.world.stems_per_ha = 800;
-    p.world.shrubs_per_ha = 500;
-    p.world.grass_cover = 0.3;
-    p.trajectory.speed_mps = 1.2;
-    p.trajectory.base_height_m = 1.5;
-    p.trajectory.bob_amplitude_m = 0.03;
-    p.trajectory.bob_frequency_hz = 1.8;
-    p.trajectory.yaw_sway_amplitude_rad = 0.08;
-    p.trajectory.yaw_sway_frequency_hz = 0.9;
-    p.trajectory.max_yaw_rate = 1.5;
-    p.lidar = "xt32";
-    p.imu_rate_hz = 400.0;
-    p.T_base_lidar = pose(0.0, 0.0, 0.35, 0.0, 0.0, 0.0);
-    p.T_base_imu = pose(-0.05, 0.02, 0.25, 0.0, 0.0, 0.0);
-    p.T_base_camera = forward_camera(0.1, 0.0, 0.2, 0.25);
-    p.robot_height_m = 1.9;
-    p.footprint_length_m = 0.5;
-    p.footprint_width_m = 0.5;
-  } else if (name == "ugv-trail") {
-    // Wheeled robot on a trail with grass, bushes and overhanging branches (Overcoming Nature Warthog):
-    // Ouster OS1-64 on a mast, front camera.
-    p.platform = Platform::Ugv;
-    p.world.stems_per_ha = 450;
-    p.world.shrubs_per_ha = 600;
-    p.world.grass_cover = 0.5;
-    p.world.overhanging_branches_per_100m = 12;
-    p.world.walking_person = true;
-    p.trajectory.speed_mps = 1.5;
-    p.trajectory.base_height_m = 0.3;
-    p.trajectory.max_yaw_rate = 0.6;
-    p.lidar = "os1-64";
-    p.imu_rate_hz = 400.0;
-    p.T_base_lidar = pose(0.25, 0.0, 0.75, 0.0, 0.0, 0.0);
-    p.T_base_imu = pose(0.05, -0.03, 0.15, 0.0, 0.0, 0.0);
-    p.T_base_camera = forward_camera(0.55, 0.0, 0.55, 0.15);
-    p.robot_height_m = 1.1;
-    p.world.trail_clearance_m = p.robot_height_m + 0.1;  // the trail is cut for this robot
-    p.footprint_length_m = 1.5;
-    p.footprint_width_m = 1.2;
-  } else if (name == "harvester") {
-    // Slow heavy forestry machine, OS1-128 mounted high on the cabin.
-    p.platform = Platform::Harvester;
-    p.world.stems_per_ha = 1000;
-    p.world.trail_width_m = 4.5;
-    p.trajectory.speed_mps = 0.6;
-    p.trajectory.base_height_m = 0.8;
-    p.trajectory.max_yaw_rate = 0.3;
-    p.lidar = "os1-128";
-    p.imu_rate_hz = 200.0;
-    p.T_base_lidar = pose(0.5, 0.0, 3.2, 0.0, 0.0, 0.0);
-    p.T_base_imu = pose(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
-    p.T_base_camera = forward_camera(1.0, 0.0, 2.8, 0.3);
-    p.robot_height_m = 3.5;
-    p.footprint_length_m = 7.0;
-    p.footprint_width_m = 2.8;
-  } else {
+  if (name == "backpack-forest") backpack_forest(p);
+  else if (name == "ugv-trail") ugv_trail(p);
+  else if (name == "harvester") harvester(p);
+  else if (name == "ugv-meadow") ugv_meadow(p);
+  else {
     std::string names;
     for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
     throw Error("unknown preset '" + name + "' (presets: " + names + ")");
@@ -307,7 +376,7 @@ Preset preset(const std::string& name) {
   return p;
 }
 
-std::vector<std::string> preset_names() { return {"backpack-forest", "ugv-trail", "harvester"}; }
+std::vector<std::string> preset_names() { return {"backpack-forest", "ugv-trail", "harvester", "ugv-meadow"}; }
 
 SimulateSummary simulate_sequence(const SimulateOptions& opt, const std::function<void(int, int)>& progress) {
   const auto t_total = std::chrono::steady_clock::now();
@@ -315,6 +384,7 @@ SimulateSummary simulate_sequence(const SimulateOptions& opt, const std::functio
   if (opt.frames <= 0) throw Error("frames must be positive, got " + std::to_string(opt.frames));
   Preset p = preset(opt.preset);
   const LidarModel lidar = lidar_model(opt.lidar.empty() ? p.lidar : opt.lidar);
+  apply_mounting(p, opt);
   p.world.seed = opt.seed;
   p.trajectory.loop = opt.loop;
 

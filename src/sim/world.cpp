@@ -112,7 +112,8 @@ enum Stream : std::uint64_t {
   kDeadwood,
   kOverhang,
   kStone,
-  kLeaves
+  kLeaves,
+  kOpen
 };
 
 double smoothstep(double e0, double e1, double x) {
@@ -794,9 +795,33 @@ double draw_dbh(Rng& rng, const WorldConfig& cfg) {
   return cfg.dbh_min_m + (cfg.dbh_max_m - cfg.dbh_min_m) * std::pow(rng.uniform(), 2.0);
 }
 
+// Open land (WorldConfig::open_band_m): whether a tree placed at q is thinned out, drawn from its
+// own stream so that closed forests (open_band_m 0) draw nothing here.
+class OpenLand {
+ public:
+  explicit OpenLand(const Site& site)
+      : site_(site), rng_(site.cfg.seed, kOpen),
+        band_(rng_, -site.half - 10, site.size + 20, 30.0),
+        keep_(site.cfg.stems_per_ha > 0 ? std::clamp(site.cfg.open_stems_per_ha / site.cfg.stems_per_ha, 0.0, 1.0) : 1.0) {}
+  bool thinned(const Eigen::Vector2d& q) {
+    if (site_.cfg.open_band_m <= 0) return false;
+    double d = std::numeric_limits<double>::infinity();
+    for (const Polyline& l : site_.lines)
+      for (std::size_t i = 0; i + 1 < l.p.size(); ++i) d = std::min(d, segment_distance(q, l.p[i], l.p[i + 1]));
+    return d < site_.cfg.open_band_m + 8.0 * std::clamp(band_(q.x(), q.y()), -1.0, 1.0) && !rng_.chance(keep_);
+  }
+
+ private:
+  const Site& site_;
+  Rng rng_;
+  ValueNoise band_;
+  double keep_;
+};
+
 // Poisson-disc-like dart throwing, large trees first, off the trails.
 void plant_trees(Site& site, Rng& shape_rng) {
   Rng rng(site.cfg.seed, kTreePlace);
+  OpenLand open(site);
   const int n = count_on_tile(site.cfg.stems_per_ha, site.area_ha);
   std::vector<double> dbh(std::size_t(std::max(n, 0)));
   for (double& d : dbh) d = draw_dbh(rng, site.cfg);
@@ -805,7 +830,7 @@ void plant_trees(Site& site, Rng& shape_rng) {
     for (int attempt = 0; attempt < 300; ++attempt) {
       const Eigen::Vector2d q(rng.uniform(-site.half, site.half), rng.uniform(-site.half, site.half));
       if (site.tree_fits(q, base_radius(d))) {
-        site.add_tree(plan_tree(shape_rng, q, d));
+        if (!open.thinned(q)) site.add_tree(plan_tree(shape_rng, q, d));
         break;
       }
     }
@@ -1009,7 +1034,8 @@ GrassCells grass_cells(const World& w, const Site& site, const ValueNoise& patch
     if (d < tw / 2 - 0.2) {
       rho = cover > 0 ? (d < 0.35 ? 0.25 : 0.02) : 0.0;  // centre strip between the wheel tracks
     } else if (mask[k] > tau) {
-      const double zone = d < 40.0 ? 1.0 - 0.65 * smoothstep(15.0, 40.0, d) : 0.1;
+      const double full = site.cfg.grass_full_m, fade = full + 25.0;
+      const double zone = d < std::max(fade, 40.0) ? 1.0 - 0.65 * smoothstep(full, fade, d) : 0.1;
       rho = std::clamp((mask[k] - tau) / 0.3, 0.5, 1.0) * zone;
     }
     g.density[k] = float(rho);
@@ -1048,8 +1074,9 @@ void add_grass(World& w, const Site& site) {
   const double cs = cells.side;
   const double cover = std::clamp(site.cfg.grass_cover, 0.0, 1.0);
   const double blades_per_tuft = 5.5;
-  const double max_tufts_per_m2 = 6.0;
-  const double blade_budget = 45000.0 * site.area_ha * std::min(cover / 0.35, 1.6);
+  const double density = std::max(site.cfg.grass_density, 0.0);
+  const double max_tufts_per_m2 = 6.0 * density;
+  const double blade_budget = 45000.0 * site.area_ha * std::min(cover / 0.35, 1.6) * density;
   const double tufts_per_m2 =
       cells.total > 0 ? std::min(max_tufts_per_m2, blade_budget / (blades_per_tuft * cells.total * cs * cs)) : 0.0;
   for (int j = 0; j < nc; ++j)
@@ -1060,8 +1087,9 @@ void add_grass(World& w, const Site& site) {
       for (int t = 0; t < tufts; ++t) {
         const Eigen::Vector2d q(site.lo.x() + (i + rng.uniform()) * cs, site.lo.y() + (j + rng.uniform()) * cs);
         const bool on = site.near_trail.distance(q) < site.tw / 2 - 0.2;
+        const double H = site.cfg.grass_height_m;  // the defaults give 0.5 + 0.15 t + 0.08 n in [0.2, 0.8]
         const double th = on ? rng.uniform(0.08, 0.25)
-                             : std::clamp(0.5 + 0.15 * tall(q.x(), q.y()) + 0.08 * rng.normal(), 0.2, 0.8);
+                             : std::clamp(H + (0.3 * H) * tall(q.x(), q.y()) + (0.16 * H) * rng.normal(), 0.4 * H, 1.6 * H);
         add_grass_tuft(w, rng, Eigen::Vector3d(q.x(), q.y(), w.terrain.height(q.x(), q.y()) - 0.02), th);
       }
     }

@@ -14,7 +14,7 @@
 namespace sylva::sim {
 
 struct LidarModel {
-  std::string name;                    // "vlp16", "os1-64", "os1-128", "xt32", "mid360"
+  std::string name;                    // "vlp16", "os1-64", "os1-64-2048", "os1-128", "xt32", "mid360"
   std::vector<double> elevation_deg;   // per ring, ring 0 = lowest... as the sensor numbers them
   int columns = 1024;                  // firings per revolution (spinning sensors)
   double rate_hz = 10.0;
@@ -29,6 +29,19 @@ struct LidarModel {
   int points_per_scan = 0;             // non-repetitive sensors
 };
 
+// The robot's own body as the sensor sees it (issue 20: self-returns): boxes fixed to the base,
+// axis-aligned there, and the sensor's extrinsic. A beam that meets a box closer than the scene
+// returns from it with class 0 (unknown; RELLIS-3D labels its robot's returns void) or, closer
+// than min_range, is blocked.
+struct BodyBox {
+  Eigen::Vector3d lo, hi;  // base frame corners
+};
+struct SelfBody {
+  std::vector<BodyBox> boxes;
+  SE3 T_base_lidar;
+  double reflectivity = 0.3;  // painted metal, diffuse
+};
+
 // Throws sylva::Error for an unknown name; names() lists them.
 LidarModel lidar_model(const std::string& name);
 std::vector<std::string> lidar_model_names();
@@ -38,7 +51,9 @@ std::vector<std::string> lidar_model_names();
 // (not deskewed), with intensity, time (relative to t_start, stamp = t_start),
 // ring, and label; no-returns are omitted. Deterministic for a given seed.
 // scene.set_time() must have been called for the sweep (dynamic objects).
+// `body` (optional) adds self-returns.
 PointCloud simulate_scan(const Scene& scene, const LidarModel& model,
-                         const std::function<SE3(double)>& sensor_pose, double t_start, std::uint64_t seed);
+                         const std::function<SE3(double)>& sensor_pose, double t_start, std::uint64_t seed,
+                         const SelfBody* body = nullptr);
 
 }  // namespace sylva::sim

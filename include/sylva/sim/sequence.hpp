@@ -8,6 +8,7 @@
 
 #include "sylva/core/lie.hpp"
 #include "sylva/sim/camera.hpp"
+#include "sylva/sim/lidar.hpp"
 #include "sylva/sim/imu.hpp"
 #include "sylva/sim/trajectory.hpp"
 #include "sylva/sim/world.hpp"
@@ -26,9 +27,11 @@ struct Preset {
   CameraModel camera;
   double robot_height_m = 1.0;                  // for the traversable ground truth
   double footprint_length_m = 1.0, footprint_width_m = 0.7;
+  std::vector<BodyBox> body;  // the platform as its LiDAR sees it (base frame)
+  bool self_returns = false;  // whether scans carry returns from `body` (SimulateOptions can override)
 };
 
-// backpack-forest, ugv-trail, harvester; throws sylva::Error naming the presets.
+// backpack-forest, ugv-trail, harvester, ugv-meadow; throws sylva::Error naming the presets.
 Preset preset(const std::string& name);
 std::vector<std::string> preset_names();
 
@@ -39,6 +42,10 @@ struct SimulateOptions {
   bool camera = false;
   std::string lidar;  // overrides the preset's model when set
   bool loop = false;   // drive the trail there and back (TrajectoryConfig::loop)
+  // Domain randomisation of the mounting (issue 20): the LiDAR this high above the ground under
+  // the base (0: the preset's), pitched down by this angle; self-returns on/off (-1: the preset's).
+  double mount_height_m = 0.0, mount_pitch_deg = 0.0;
+  int self_returns = -1;
   std::string out;
 };
 

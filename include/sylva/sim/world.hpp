@@ -32,6 +32,13 @@ struct WorldConfig {
   // for the machine that drives it (presets: robot height + 0.1 m), so its path is traversable.
   double trail_clearance_m = 1.0;
   bool walking_person = false;
+  // Open land (issue 20: the meadow world of the ugv-meadow preset, what RELLIS-3D shows): within
+  // open_band_m of a trail (varying by +-8 m along it) only open_stems_per_ha of the stems stand,
+  // a tree line beyond. 0: a closed forest (the default).
+  double open_band_m = 0.0, open_stems_per_ha = 0.0;
+  double grass_height_m = 0.5;  // mean blade height off the trail
+  double grass_density = 1.0;   // scales the grass blade budget and the densest tuft spacing
+  double grass_full_m = 15.0;   // full grass density within this distance of a trail, 35 % at +25 m
 
   template <class V>
   void visit(V& v) {
@@ -42,7 +49,8 @@ struct WorldConfig {
     v("grass_cover", grass_cover); v("rocks_per_ha", rocks_per_ha); v("deadwood_per_ha", deadwood_per_ha);
     v("trail_width_m", trail_width_m); v("overhanging_branches_per_100m", overhanging_branches_per_100m);
     v("trail_clearance_m", trail_clearance_m);
-    v("walking_person", walking_person);
+    v("walking_person", walking_person); v("open_band_m", open_band_m); v("open_stems_per_ha", open_stems_per_ha);
+    v("grass_height_m", grass_height_m); v("grass_density", grass_density); v("grass_full_m", grass_full_m);
   }
 };
 
