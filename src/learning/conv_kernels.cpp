@@ -1,8 +1,12 @@
 #include "conv_kernels.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 namespace sylva::learning {
 namespace {
@@ -125,6 +129,86 @@ void gather_gemm(const float* x, int cin, const float* w, int cout, const std::i
 void weight_grad(const float* x, int cin, const float* g, int cout, const std::int32_t* table, int rows, int K,
                  float* dw) {
   tbb::parallel_for(0, K, [&](int k) { weight_grad_offset(x, cin, g, cout, table, rows, K, k, dw + std::size_t(k) * cin * cout); });
+}
+
+}  // namespace sylva::learning
+
+namespace sylva::learning {
+namespace {
+
+constexpr int kMaxC = 128;  // widest layer a batch norm follows (48 in the shipped net)
+
+// Per-channel sums over rows of f(r, c), two accumulators per channel, deterministic.
+struct ChannelSums {
+  std::array<double, 2 * kMaxC> s{};
+};
+
+template <class F>
+ChannelSums channel_sums(int rows, int C, const F& f) {
+  return tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<int>(0, rows, 2048), ChannelSums{},
+      [&](const tbb::blocked_range<int>& r, ChannelSums acc) {
+        for (int i = r.begin(); i < r.end(); ++i) f(i, acc.s.data());
+        return acc;
+      },
+      [C](ChannelSums a, const ChannelSums& b) {
+        for (int c = 0; c < 2 * C; ++c) a.s[c] += b.s[c];
+        return a;
+      },
+      tbb::simple_partitioner());
+}
+
+}  // namespace
+
+void bn_relu_forward(const float* y, int rows, int C, const float* gamma, const float* beta, float eps, float* mean,
+                     float* invstd, float* var_out, float* out) {
+  if (C > kMaxC) throw std::invalid_argument("bn_relu_forward: too many channels");
+  const ChannelSums s = channel_sums(rows, C, [&](int i, double* a) {
+    const float* yi = y + std::size_t(i) * C;
+    for (int c = 0; c < C; ++c) a[c] += yi[c], a[C + c] += double(yi[c]) * yi[c];
+  });
+  std::array<float, kMaxC> scale{}, shift{};
+  for (int c = 0; c < C; ++c) {
+    const double m = s.s[c] / rows, v = std::max(0.0, s.s[C + c] / rows - m * m);
+    mean[c] = float(m), invstd[c] = float(1.0 / std::sqrt(v + eps));
+    if (var_out) var_out[c] = float(v);
+    scale[c] = gamma[c] * invstd[c], shift[c] = beta[c] - float(m) * scale[c];
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, rows, 2048), [&](const tbb::blocked_range<int>& r) {
+    for (int i = r.begin(); i < r.end(); ++i) {
+      const float* yi = y + std::size_t(i) * C;
+      float* oi = out + std::size_t(i) * C;
+      for (int c = 0; c < C; ++c) oi[c] = std::max(0.f, yi[c] * scale[c] + shift[c]);
+    }
+  });
+}
+
+void bn_relu_backward(const float* y, const float* out, const float* g_out, int rows, int C, const float* gamma,
+                      const float* mean, const float* invstd, float* g_y, float* g_gamma, float* g_beta) {
+  if (C > kMaxC) throw std::invalid_argument("bn_relu_backward: too many channels");
+  // g_z = g_out where the ReLU passed; sums of g_z and g_z * xhat per channel.
+  const ChannelSums s = channel_sums(rows, C, [&](int i, double* a) {
+    const std::size_t o = std::size_t(i) * C;
+    for (int c = 0; c < C; ++c)
+      if (out[o + c] > 0) a[c] += g_out[o + c], a[C + c] += double(g_out[o + c]) * (y[o + c] - mean[c]) * invstd[c];
+  });
+  std::array<float, kMaxC> k1{}, k2{}, k3{};
+  for (int c = 0; c < C; ++c) {
+    g_beta[c] = float(s.s[c]), g_gamma[c] = float(s.s[C + c]);
+    // g_y = gamma invstd (g_z - mean(g_z) - xhat mean(g_z xhat))
+    k1[c] = gamma[c] * invstd[c];
+    k2[c] = float(s.s[c] / rows);
+    k3[c] = float(s.s[C + c] / rows) * invstd[c];
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, rows, 2048), [&](const tbb::blocked_range<int>& r) {
+    for (int i = r.begin(); i < r.end(); ++i) {
+      const std::size_t o = std::size_t(i) * C;
+      for (int c = 0; c < C; ++c) {
+        const float gz = out[o + c] > 0 ? g_out[o + c] : 0.f;
+        g_y[o + c] = k1[c] * (gz - k2[c] - (y[o + c] - mean[c]) * k3[c]);
+      }
+    }
+  });
 }
 
 }  // namespace sylva::learning

@@ -32,4 +32,15 @@ void gather_gemm(const float* x, int cin, const float* w, int cout, const std::i
 void weight_grad(const float* x, int cin, const float* g, int cout, const std::int32_t* table, int rows, int K,
                  float* dw);
 
+// Batch norm with batch statistics fused with the ReLU after it (training, issue 20; inference folds
+// the running statistics into the convolution instead). y, out: rows x C. Per channel mean and
+// biased variance over the rows -> mean, invstd = 1 / sqrt(var + eps); var_out (optional) the
+// biased variance; out = max(0, gamma (y - mean) invstd + beta). Deterministic sums.
+void bn_relu_forward(const float* y, int rows, int C, const float* gamma, const float* beta, float eps, float* mean,
+                     float* invstd, float* var_out, float* out);
+// Gradients through the same: g_y (rows x C) from g_out with the ReLU mask out > 0, and the
+// gradients of gamma and beta (C each).
+void bn_relu_backward(const float* y, const float* out, const float* g_out, int rows, int C, const float* gamma,
+                      const float* mean, const float* invstd, float* g_y, float* g_gamma, float* g_beta);
+
 }  // namespace sylva::learning

@@ -11,11 +11,13 @@ namespace sylva::learning {
 // through the same map (decoder up-sampling with the encoder's down map).
 torch::Tensor sparse_conv(const torch::Tensor& x, const torch::Tensor& w, const KernelMap& map, bool transposed);
 
-// Conv (no bias) + batch norm + ReLU, the network's building block.
+// Conv (no bias) + batch norm + ReLU, the network's building block. In training `fused` runs the
+// three as one autograd node over the fused kernels (issue 20); false: plain torch ops.
 struct ConvBlockImpl : torch::nn::Module {
   ConvBlockImpl(int cin, int cout, int K);
   torch::Tensor forward(const torch::Tensor& x, const KernelMap& map, bool transposed = false);
   torch::Tensor weight;
+  bool fused = true;
   torch::nn::BatchNorm1d bn{nullptr};
 };
 TORCH_MODULE(ConvBlock);
