@@ -1,6 +1,6 @@
 // Traversability network inference per scan (issue 5 targets: <= 50 ms per OS1-64 scan on 2 cores,
 // peak memory < 1.5 GB), by phase, on a simulated OS1-64 scan, the real RELLIS-3D OS1-64 scan and
-// the 3 labelled KITTI scans (with per-class IoU against SemanticKITTI, mapped as in issue 5).
+// the 3 labelled KITTI scans (with per-class IoU against SemanticKITTI, mapped by data/classes/semantickitti.yaml).
 //   build/bench/sylva_bench_learning [MODEL] [REPS] [THREADS]   (THREADS 0: TBB's default, all cores)
 // Prints a Markdown table for docs/RESULTS.md; wall and process CPU time per phase.
 #include <sys/resource.h>
@@ -11,13 +11,13 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <tbb/global_control.h>
 
+#include "sylva/core/class_map.hpp"
 #include "sylva/core/error.hpp"
 #include "sylva/io/kitti.hpp"
 #include "sylva/learning/classifier.hpp"
@@ -88,26 +88,6 @@ Row time_scan(const learning::Classifier& clf, const std::string& name, const Po
   return r;
 }
 
-// Height above the local ground for the KITTI vegetation split (canopy above 2 m): the median z of
-// the truth's ground points in 2 m cells, else the HDL-64's mounting height (1.73 m).
-std::vector<double> height_above_ground(const PointCloud& c) {
-  std::map<std::pair<int, int>, std::vector<double>> cells;
-  const auto cell = [](const Eigen::Vector3d& p) { return std::pair(int(std::floor(p.x() / 2)), int(std::floor(p.y() / 2))); };
-  for (std::size_t i = 0; i < c.size(); ++i)
-    if (learning::label4_from_kitti(c.label[i], 0) == learning::kGround) cells[cell(c.xyz[i])].push_back(c.xyz[i].z());
-  std::map<std::pair<int, int>, double> ground;
-  for (auto& [k, z] : cells) {
-    std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
-    ground[k] = z[z.size() / 2];
-  }
-  std::vector<double> h(c.size());
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    const auto it = ground.find(cell(c.xyz[i]));
-    h[i] = c.xyz[i].z() - (it != ground.end() ? it->second : -1.73);
-  }
-  return h;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -137,11 +117,19 @@ int main(int argc, char** argv) {
       const PointCloud scan = io::read_semantic_kitti(bin, lab).cloud;
       rows.push_back(time_scan(clf, std::string("KITTI 00 ") + stem + " (HDL-64)", scan, std::max(1, reps / 4)));
       const learning::Classification c = clf.classify(scan);
-      const std::vector<double> h = height_above_ground(scan);
+      // SemanticKITTI -> sylva classes by data/classes/semantickitti.yaml, as the KITTI source of
+      // `sylva classify ../shared/data/kitti00` (one rule), then the 4 classes and targets.
+      const ClassMap& to_sylva = builtin_class_map("semantickitti");
       std::vector<std::uint8_t> truth(scan.size(), learning::kIgnore);
-      for (std::size_t i = 0; i < scan.size(); ++i)
-        if (std::isfinite(c.score[i])) truth[i] = learning::label4_from_kitti(scan.label[i], h[i]);
+      std::vector<float> target(scan.size(), std::nanf(""));
+      for (std::size_t i = 0; i < scan.size(); ++i) {
+        if (!std::isfinite(c.score[i])) continue;  // outside the range gate
+        const std::uint16_t cls = to_sylva(scan.label[i]);
+        truth[i] = learning::label4_from_sylva(cls);
+        if (const auto t = traversability_target(cls)) target[i] = *t;
+      }
       kitti.add_labels(truth, c.label);
+      kitti.add_traversability(target, c.score);
       ++kitti_scans;
     }
 
@@ -156,7 +144,8 @@ int main(int argc, char** argv) {
     if (kitti_scans > 0) {
       std::printf("KITTI 00 frames 0-%d, per point (ground / shrub / stem / canopy IoU, mIoU):", kitti_scans - 1);
       for (int c = 0; c < 4; ++c) std::printf(" %.1f", kitti.iou(c));
-      std::printf(" / mIoU %.1f\n", kitti.miou());
+      std::printf(" / mIoU %.1f; traversability accuracy %.1f %%, non-traversable recall %.1f %%\n", kitti.miou(),
+                  kitti.traversability_accuracy(), kitti.non_traversable_recall());
     }
     return 0;
   } catch (const std::exception& e) {

@@ -172,7 +172,11 @@ int run_train(PipelineArgs& a) {
   const learning::TrainResult r = learning::train(run);
   const nlohmann::json rep = {{"iterations", r.iterations}, {"first_loss", r.first_loss}, {"last_loss", r.last_loss},
                               {"seconds", r.seconds}, {"best_val_miou", r.best_val_miou},
-                              {"val", {{"miou", r.val.miou()}, {"traversability_accuracy", r.val.traversability_accuracy()}}},
+                              {"val", {{"miou", r.val.miou()}, {"traversability_accuracy", r.val.traversability_accuracy()},
+                                       {"ece", r.val.ece()}}},
+                              {"calibration", {{"ece_before", r.calibration.ece_before},
+                                               {"ece_after", r.calibration.ece_after},
+                                               {"temperature", r.calibration.temperature}}},
                               {"train_sequences", a.train}, {"val_sequences", a.val}};
   write_file_atomic(a.train_out + "/train_report.json", rep.dump(2) + "\n");
   std::printf("sylva train: %d iterations in %.1f s, loss %.4f -> %.4f, best val mIoU %.1f -> %s/model.pt\n", r.iterations,

@@ -201,22 +201,27 @@ void bind_classifier(py::module_& m) {
           py::arg("path"), "Loads a trained model (models/traversability.pt).")
       .def(
           "classify",
-          [](const PyClassifier& c, py::object points) {
+          [](const PyClassifier& c, py::object points, py::object T_base_lidar_obj) {
             PointCloud own;
             const PointCloud* scan = cloud_of(points);
             if (!scan) own.xyz = to_points(points), scan = &own;
+            SE3 T_base_lidar;  // as ClassificationStage: the source's extrinsic
+            if (!T_base_lidar_obj.is_none()) T_base_lidar = to_se3(T_base_lidar_obj, "T_base_lidar");
+            else if (py::isinstance<Frame>(points) && points.cast<Frame&>().source)
+              T_base_lidar = points.cast<Frame&>().source->info().T_base_lidar;
             learning::Classification r;
             {
               py::gil_scoped_release nogil;
               std::lock_guard lock(c.mutex);
-              r = c.net.classify(*scan);
+              r = c.net.classify(*scan, T_base_lidar);
             }
             return py::make_tuple(adopt(std::move(r.score)), adopt(std::move(r.label)));
           },
-          py::arg("points"),
+          py::arg("points"), py::arg("T_base_lidar") = py::none(),
           "Per-point traversability score (float32, NaN outside the range gate) and 4-class label (uint8: 0 ground, "
-          "1 shrub, 2 stem, 3 canopy, 255 ignored) of N x 3 points (sensor frame) or a Frame / Cloud. The arrays "
-          "adopt the library's vectors (no copy). Releases the GIL.")
+          "1 shrub, 2 stem, 3 canopy, 255 ignored) of N x 3 points (sensor frame) or a Frame / Cloud. T_base_lidar "
+          "(4 x 4; default a Frame's source extrinsic, else identity) puts the points in the base frame the network "
+          "reads. The arrays adopt the library's vectors (no copy). Releases the GIL.")
       .def_property_readonly("config", [](const PyClassifier& c) { return c.net.config(); })
       .def_property_readonly("parameters", [](const PyClassifier& c) { return c.net.parameter_count(); })
       .def_readonly("path", &PyClassifier::path)

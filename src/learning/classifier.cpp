@@ -23,7 +23,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 nlohmann::json config_json(const NetConfig& c) {
   return {{"channels", c.channels}, {"head_width", c.head_width}, {"voxel_size", c.voxel_size},
           {"min_range", c.min_range}, {"max_range", c.max_range}, {"in_features", kInFeatures},
-          {"labels", kNumLabels}};
+          {"labels", kNumLabels}, {"input", c.input}, {"temperature", c.temperature}};
 }
 
 }  // namespace
@@ -37,14 +37,24 @@ void configure_threads() {
   (void)once;
 }
 
-std::vector<Eigen::Vector3f> to_float_points(const PointCloud& scan) {
-  std::vector<Eigen::Vector3f> p(scan.size());
-  for (std::size_t i = 0; i < p.size(); ++i) p[i] = scan.xyz[i].cast<float>();
+NetPoints net_points(std::vector<Eigen::Vector3f> xyz, const SE3& T_base_lidar, const NetConfig& cfg) {
+  NetPoints p;
+  p.xyz = std::move(xyz);
+  if (cfg.input == "sensor") return p;
+  const Eigen::Matrix3f R = T_base_lidar.rotation().cast<float>();
+  const Eigen::Vector3f t = T_base_lidar.translation().cast<float>();
+  for (auto& q : p.xyz) q = R * q + t;
+  p.sensor = t;
   return p;
 }
 
-NetInput prepare(const std::vector<Eigen::Vector3f>& points, const std::uint16_t* labels, const NetConfig& cfg,
-                 int levels) {
+NetPoints net_points(const PointCloud& scan, const SE3& T_base_lidar, const NetConfig& cfg) {
+  std::vector<Eigen::Vector3f> xyz(scan.size());
+  for (std::size_t i = 0; i < xyz.size(); ++i) xyz[i] = scan.xyz[i].cast<float>();
+  return net_points(std::move(xyz), T_base_lidar, cfg);
+}
+
+NetInput prepare(const NetPoints& points, const std::uint16_t* labels, const NetConfig& cfg, int levels) {
   NetInput in;
   voxelize(points, labels, cfg, in.vox);
   build_pyramid(in.vox.grid, levels, in.pyramid);
@@ -52,7 +62,31 @@ NetInput prepare(const std::vector<Eigen::Vector3f>& points, const std::uint16_t
   return in;
 }
 
-Classification predict(const Classifier::Impl& impl, const std::vector<Eigen::Vector3f>& points) {
+namespace {
+
+// Voxel outputs to per-point scores (temperature applied) and labels.
+void point_outputs(const Classifier::Impl& impl, std::size_t n, Classification& c, std::vector<float>* logits) {
+  Classifier::Impl::Scratch& s = impl.scratch;
+  const int stride = impl.folded.head1.cout;
+  const float inv_t = float(1.0 / impl.cfg.temperature);
+  s.score.resize(c.voxels);
+  s.label.resize(c.voxels);
+  for (int v = 0; v < c.voxels; ++v) {
+    const float* o = &s.out[std::size_t(v) * stride];
+    s.score[v] = 1.f / (1.f + std::exp(-o[0] * inv_t));
+    s.label[v] = std::uint8_t(std::max_element(o + 1, o + 1 + kNumLabels) - (o + 1));
+  }
+  if (logits) logits->assign(n, std::numeric_limits<float>::quiet_NaN());
+  for (std::size_t i = 0; i < n; ++i)  // voxel-to-point
+    if (const int v = s.vox.point_voxel[i]; v >= 0) {
+      c.score[i] = s.score[v], c.label[i] = s.label[v];
+      if (logits) (*logits)[i] = s.out[std::size_t(v) * stride];
+    }
+}
+
+}  // namespace
+
+Classification predict(const Classifier::Impl& impl, const NetPoints& points, std::vector<float>* logits) {
   const std::lock_guard<std::mutex> lock(impl.mutex);
   Classifier::Impl::Scratch& s = impl.scratch;
   const auto t0 = std::chrono::steady_clock::now();
@@ -63,23 +97,16 @@ Classification predict(const Classifier::Impl& impl, const std::vector<Eigen::Ve
   auto t = std::chrono::steady_clock::now();
   build_pyramid(s.vox.grid, impl.net->levels(), s.pyramid);
   c.maps_ms = ms_since(t);
-  c.score.assign(points.size(), std::numeric_limits<float>::quiet_NaN());
-  c.label.assign(points.size(), kIgnore);
+  const std::size_t n = points.xyz.size();
+  c.score.assign(n, std::numeric_limits<float>::quiet_NaN());
+  c.label.assign(n, kIgnore);
+  if (logits) logits->assign(n, std::numeric_limits<float>::quiet_NaN());
   if (c.voxels > 0) {
     t = std::chrono::steady_clock::now();
     infer(impl.folded, s.vox.feats.data(), s.pyramid, s.buf, s.out);
     c.network_ms = ms_since(t);
     t = std::chrono::steady_clock::now();
-    const int stride = impl.folded.head1.cout;
-    s.score.resize(c.voxels);
-    s.label.resize(c.voxels);
-    for (int v = 0; v < c.voxels; ++v) {
-      const float* o = &s.out[std::size_t(v) * stride];
-      s.score[v] = 1.f / (1.f + std::exp(-o[0]));
-      s.label[v] = std::uint8_t(std::max_element(o + 1, o + 1 + kNumLabels) - (o + 1));
-    }
-    for (std::size_t i = 0; i < points.size(); ++i)  // voxel-to-point
-      if (const int v = s.vox.point_voxel[i]; v >= 0) c.score[i] = s.score[v], c.label[i] = s.label[v];
+    point_outputs(impl, n, c, logits);
     c.scores_ms = ms_since(t);
   }
   c.total_ms = ms_since(t0);
@@ -109,6 +136,9 @@ Classifier Classifier::load(const std::string& path) {
     cfg.voxel_size = j.at("voxel_size");
     cfg.min_range = j.at("min_range");
     cfg.max_range = j.at("max_range");
+    cfg.input = j.value("input", std::string("sensor"));  // issue-5 models predate the key
+    cfg.temperature = j.value("temperature", 1.0);
+    if (!(cfg.temperature > 0)) throw Error("model temperature must be positive", path);
     if (j.at("in_features") != kInFeatures || j.at("labels") != kNumLabels) throw Error("model features/labels differ", path);
     Classifier c(cfg);
     c.impl_->net->load(archive);
@@ -129,7 +159,9 @@ void Classifier::save(const std::string& path) const {
   std::filesystem::rename(tmp, path);
 }
 
-Classification Classifier::classify(const PointCloud& scan) const { return predict(*impl_, to_float_points(scan)); }
+Classification Classifier::classify(const PointCloud& scan, const SE3& T_base_lidar) const {
+  return predict(*impl_, net_points(scan, T_base_lidar, impl_->cfg));
+}
 const NetConfig& Classifier::config() const { return impl_->cfg; }
 std::int64_t Classifier::parameter_count() const { return learning::parameter_count(*impl_->net); }
 std::string Classifier::summary() const { return learning::summary(impl_->net); }

@@ -37,12 +37,15 @@ struct NetInput {
   Pyramid pyramid;
   torch::Tensor feats;
 };
-NetInput prepare(const std::vector<Eigen::Vector3f>& points, const std::uint16_t* labels, const NetConfig& cfg,
-                 int levels);
+NetInput prepare(const NetPoints& points, const std::uint16_t* labels, const NetConfig& cfg, int levels);
 
-std::vector<Eigen::Vector3f> to_float_points(const PointCloud& scan);
+// The scan as the network of `cfg` reads it: base frame for the "ground" input, sensor frame for
+// the "sensor" input (voxelize.hpp).
+NetPoints net_points(const PointCloud& scan, const SE3& T_base_lidar, const NetConfig& cfg);
+NetPoints net_points(std::vector<Eigen::Vector3f> xyz, const SE3& T_base_lidar, const NetConfig& cfg);
 
-// Eval-mode prediction of points (sensor frame) with the folded network.
-Classification predict(const Classifier::Impl& impl, const std::vector<Eigen::Vector3f>& points);
+// Eval-mode prediction with the folded network. `logits` (optional): per point the raw
+// traversability logit (NaN outside the range gate), before the temperature.
+Classification predict(const Classifier::Impl& impl, const NetPoints& points, std::vector<float>* logits = nullptr);
 
 }  // namespace sylva::learning

@@ -21,13 +21,4 @@ std::uint8_t label4_from_sylva(std::uint16_t c) {
   }
 }
 
-std::uint8_t label4_from_kitti(std::uint16_t id, double height, double canopy_height) {
-  switch (id) {
-    case 40: case 44: case 48: case 49: case 72: return kGround;
-    case 70: return height > canopy_height ? kCanopy : kShrub;
-    case 71: case 80: return kStem;
-    default: return kIgnore;
-  }
-}
-
 }  // namespace sylva::learning

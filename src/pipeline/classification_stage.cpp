@@ -9,7 +9,8 @@
 
 namespace sylva::pipeline {
 
-ClassificationStage::ClassificationStage(learning::Classifier network) : network_(std::move(network)) {}
+ClassificationStage::ClassificationStage(learning::Classifier network, const SourceInfo& source)
+    : network_(std::move(network)), T_base_lidar_(source.T_base_lidar) {}
 
 std::unique_ptr<ClassificationStage> ClassificationStage::from_labels(bool required) {
   std::unique_ptr<ClassificationStage> s(new ClassificationStage());
@@ -21,7 +22,7 @@ void ClassificationStage::process(Frame& f) {
   const auto t0 = std::chrono::steady_clock::now();
   points_ += f.cloud.size();
   if (network_) {
-    learning::Classification r = network_->classify(f.cloud);
+    learning::Classification r = network_->classify(f.cloud, T_base_lidar_);
     f.scores = std::move(r.score);
     f.label4 = std::move(r.label);
     f.network_ms = Frame::NetworkTiming{r.voxelize_ms + r.maps_ms, r.network_ms + r.scores_ms};

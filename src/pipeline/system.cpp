@@ -165,7 +165,7 @@ void add_stages(Pipeline& P, const SystemRequest& r, const Plan& p, const FrameS
       P.model = r.model.empty() ? default_model_path() : r.model;
       learning::configure_threads();
       P.classification = static_cast<ClassificationStage*>(
-          &P.runner.add(std::make_unique<ClassificationStage>(learning::Classifier::load(P.model))));
+          &P.runner.add(std::make_unique<ClassificationStage>(learning::Classifier::load(P.model), s)));
     } else if (p.scores == "labels") {
       P.classification = static_cast<ClassificationStage*>(&P.runner.add(ClassificationStage::from_labels(r.command == Command::Run)));
     } else {

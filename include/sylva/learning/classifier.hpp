@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "sylva/core/lie.hpp"
 #include "sylva/core/point_cloud.hpp"
 #include "sylva/learning/config.hpp"
 
@@ -28,8 +29,11 @@ class Classifier {
   Classifier& operator=(Classifier&&) noexcept;
   static Classifier load(const std::string& path);  // throws sylva::Error
   void save(const std::string& path) const;         // atomic
-  // Points in the sensor frame (only xyz is read: no intensity).
-  Classification classify(const PointCloud& scan) const;
+  // Points in the sensor frame (only xyz is read: no intensity); T_base_lidar is the source's
+  // extrinsic (SourceInfo::T_base_lidar): the network reads the scan in the base frame, so that
+  // the sensor's mounting height and tilt do not change its input (issue 20). Models of the
+  // "sensor" input (issue 5) ignore it.
+  Classification classify(const PointCloud& scan, const SE3& T_base_lidar = SE3()) const;
   const NetConfig& config() const;
   std::int64_t parameter_count() const;
   std::string summary() const;

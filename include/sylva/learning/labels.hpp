@@ -13,8 +13,6 @@ const char* label4_name(int l);  // "ground", "shrub", "stem", "canopy"
 // sylva SemanticClass -> 4 classes: ground -> ground; grass, shrub -> shrub (both 0.8 targets);
 // stem, deadwood (fallen logs) -> stem; canopy -> canopy; rock, dynamic, unknown, sky -> ignored.
 std::uint8_t label4_from_sylva(std::uint16_t sylva_class);
-// SemanticKITTI id -> 4 classes (issue 5): road/parking/sidewalk/other-ground/terrain -> ground,
-// vegetation -> canopy above `canopy_height` over the ground else shrub, trunk/pole -> stem.
-std::uint8_t label4_from_kitti(std::uint16_t kitti_id, double height_above_ground, double canopy_height = 2.0);
+// Other datasets map to sylva classes first (data/classes/*.yaml, core/class_map.hpp).
 
 }  // namespace sylva::learning

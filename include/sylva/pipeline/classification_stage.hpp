@@ -5,13 +5,15 @@
 #include <optional>
 
 #include "sylva/learning/classifier.hpp"
+#include "sylva/pipeline/frame_source.hpp"
 #include "sylva/pipeline/stage.hpp"
 
 namespace sylva::pipeline {
 
 class ClassificationStage : public Stage {
  public:
-  explicit ClassificationStage(learning::Classifier network);
+  // The network reads each cloud in the source's base frame (SourceInfo::T_base_lidar, issue 20).
+  ClassificationStage(learning::Classifier network, const SourceInfo& source);
   // Scores from the cloud's labels; `required`: a cloud without labels is an error (else no scores).
   static std::unique_ptr<ClassificationStage> from_labels(bool required);
 
@@ -24,6 +26,7 @@ class ClassificationStage : public Stage {
   std::size_t points_ = 0;
   ClassificationStage() = default;
   std::optional<learning::Classifier> network_;
+  SE3 T_base_lidar_;
   bool labels_required_ = false;
 };
 
