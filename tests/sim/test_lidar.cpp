@@ -384,3 +384,38 @@ TEST(Camera, GroundBelowSkyAbove) {
   const CameraImage again = render_camera(scene, cam, camera(45 * kDeg));
   EXPECT_EQ(down.rgb, again.rgb);
 }
+
+// Issue 20: the robot's body. A chassis box under the sensor (base frame x in [-1, 1], y in
+// [-0.8, 0.8], z in [-0.4, -0.2], sensor at the base origin 1 m above flat ground): each downward beam that meets the box top returns
+// from z = -0.2 with label 0 at range 0.2 / sin(-elevation); the others still reach the ground.
+TEST(Lidar, SelfReturnsFromTheBodyBox) {
+  const World w = flat_world();
+  const Scene scene(w);
+  const LidarModel m = ideal("os1-64");
+  SelfBody body;
+  body.boxes.push_back({Eigen::Vector3d(-1.0, -0.8, -0.4), Eigen::Vector3d(1.0, 0.8, -0.2)});
+  const PointCloud pc = simulate_scan(scene, m, [](double) { return at(0, 0, 1.0); }, 0.0, 1, &body);
+  std::size_t self = 0, ground = 0;
+  for (std::size_t i = 0; i < pc.size(); ++i) {
+    const Eigen::Vector3d& p = pc.xyz[i];
+    const double el = m.elevation_deg[pc.ring[i]] * kDeg;
+    // Where the ray crosses z = -0.2: inside the box's footprint or not.
+    const Eigen::Vector2d q = p.head<2>().normalized() * (0.2 / std::tan(-el));
+    const auto inside = [&](double m) { return el < 0 && std::abs(q.x()) <= 1.0 + m && std::abs(q.y()) <= 0.8 + m; };
+    if (pc.label[i] == 0) {
+      ++self;
+      EXPECT_NEAR(p.z(), -0.2, 1e-6);
+      EXPECT_NEAR(p.norm(), 0.2 / std::sin(-el), 1e-6);
+      EXPECT_TRUE(inside(1e-6)) << i;
+    } else {
+      ++ground;
+      EXPECT_NEAR(p.z(), -1.0, 1e-3);
+      EXPECT_FALSE(inside(-1e-6) && 0.2 / std::sin(-el) >= m.min_range) << i;
+    }
+  }
+  EXPECT_GT(self, 1000u);
+  EXPECT_GT(ground, 10000u);
+  // Without the body the same scan is all ground.
+  const PointCloud bare = simulate_scan(scene, m, [](double) { return at(0, 0, 1.0); }, 0.0, 1);
+  for (auto l : bare.label) ASSERT_EQ(l, id(SemanticClass::Ground));
+}

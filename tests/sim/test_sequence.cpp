@@ -160,3 +160,59 @@ TEST(Simulate, BadOptionsAreErrors) {
   EXPECT_NE(error_of([&] { sim::simulate_sequence(opt); }).find("frames must be positive"), std::string::npos);
   EXPECT_FALSE(fs::exists(opt.out));
 }
+
+// Issue 20's mounting: --mount-height puts the sensor that high above the ground under the base
+// (sequence.yaml's extrinsic says so, and the ground in the scans drops by the difference: same
+// world, same path); self-returns add label-0 points on the body close to the sensor (the
+// ugv-trail OS1-64 at 1.05 m cannot see its own chassis within its +-16.6 deg).
+TEST(Simulate, MountingHeightAndSelfReturns) {
+  TempDir dir;
+  // Median height of the ground returns 7-15 m out, in the base frame (both mountings see that ring).
+  const auto ground_in_base = [](const PointCloud& c, const SE3& T_base_lidar) {
+    std::vector<double> z;
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (const double r = c.xyz[i].head<2>().norm(); c.label[i] == id(SemanticClass::Ground) && r > 7 && r < 15)
+        z.push_back((T_base_lidar * c.xyz[i]).z());
+    std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+    return z[z.size() / 2];
+  };
+  sim::SimulateOptions opt;
+  opt.preset = "ugv-trail";
+  opt.frames = 1;
+  opt.seed = 7;
+  opt.out = dir.file("default");
+  sim::simulate_sequence(opt);
+  opt.mount_height_m = 2.0;
+  opt.out = dir.file("high");
+  sim::simulate_sequence(opt);
+  const double base_z = 0.3;  // ugv-trail's base height above the ground
+  const auto T_of = [](const std::string& d) { return io::from_pose_array(io::read_sequence_meta(d).lidar.T_base_lidar); };
+  const SE3 T_lo = T_of(dir.file("default")), T_hi = T_of(dir.file("high"));
+  EXPECT_NEAR(T_hi.translation().z(), 2.0 - base_z, 1e-9);
+  EXPECT_NEAR(T_lo.translation().z(), 0.75, 1e-9);  // the preset's
+  const PointCloud lo = io::read_sequence_scan(dir.file("default"), 0).cloud;
+  const PointCloud hi = io::read_sequence_scan(dir.file("high"), 0).cloud;
+  // The same terrain under the same base: the same base-frame ground height from either mounting.
+  EXPECT_NEAR(ground_in_base(lo, T_lo), ground_in_base(hi, T_hi), 0.1);
+  EXPECT_NEAR(ground_in_base(hi, T_hi), -base_z, 0.5);
+  // The meadow Warthog's rack behind its sensor: self-returns on by the preset, off on request.
+  const auto self_returns = [](const PointCloud& c) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < c.size(); ++i) n += c.label[i] == 0 && c.xyz[i].norm() < 2.5;
+    return n;
+  };
+  sim::SimulateOptions meadow;
+  meadow.preset = "ugv-meadow";
+  meadow.frames = 1;
+  meadow.seed = 7;
+  meadow.out = dir.file("meadow");
+  sim::simulate_sequence(meadow);
+  EXPECT_GT(self_returns(io::read_sequence_scan(meadow.out, 0).cloud), 500u);
+  meadow.self_returns = 0;
+  meadow.out = dir.file("meadow-bare");
+  sim::simulate_sequence(meadow);
+  EXPECT_EQ(self_returns(io::read_sequence_scan(meadow.out, 0).cloud), 0u);
+  opt.mount_height_m = 0.05;
+  opt.out = dir.file("x");
+  EXPECT_NE(error_of([&] { sim::simulate_sequence(opt); }).find("mount height"), std::string::npos);
+}
