@@ -32,3 +32,8 @@ add_executable(sylva_bench_learning bench_learning.cpp)
 target_link_libraries(sylva_bench_learning PRIVATE sylva_learning sylva_sim sylva_io TBB::tbb)
 target_compile_definitions(sylva_bench_learning PRIVATE SYLVA_SHARED_DATA="${SYLVA_SHARED_DATA}"
                                                         SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The odometry alone on a sequence with truth: ATE/RPE, per-frame error, IMU gaps, config overrides
+# (issues 24, 26; docs/RESULTS.md "Odometry").
+add_executable(sylva_bench_odometry bench_odometry.cpp)
+target_link_libraries(sylva_bench_odometry PRIVATE sylva_odometry sylva_eval sylva_io)

@@ -3,22 +3,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <tuple>
 
 #include "sylva/core/error.hpp"
 #include "sylva/odometry/deskew.hpp"
 #include "sylva/odometry/preprocessing.hpp"
+#include "sylva/odometry/sweep_registration.hpp"
 
 namespace sylva::odometry {
 namespace {
 
 // A scan's points range-filtered in the LiDAR frame, then in the base frame (D4.4 §2.2: B =
 // LiDAR frame from here on), with absolute times; a scan without times is instantaneous at stamp.
-struct TimedPoints {
-  std::vector<Eigen::Vector3d> points;
-  std::vector<double> times;
-  double start = 0.0, end = 0.0;  // first and last point time
-};
-
 TimedPoints to_base_frame(const PointCloud& scan, const SE3& T_base_lidar, double min_range, double max_range) {
   const std::vector<std::size_t> idx = range_filter_indices(scan.xyz, min_range, max_range);
   TimedPoints f;
@@ -47,13 +45,16 @@ SO3 gravity_aligned_rotation(const Eigen::Vector3d& a) {
 LidarInertialOdometry::LidarInertialOdometry(const OdometryConfig& config, const SE3& T_base_lidar,
                                              const SE3& T_base_imu)
     : config_(config),
+      integrate_samples_(config.imu_integration == "samples"),
+      sweep_lidar_only_(config.lidar_only_registration == "sweep"),
       T_base_lidar_(T_base_lidar),
       T_base_imu_(T_base_imu),
       map_(config.voxel_size, config.max_range, config.max_points_per_voxel),
-      adaptive_(config.initial_threshold, config.min_motion_th, config.max_range, config.min_threshold),
-      integrate_samples_(config.imu_integration == "samples") {
+      adaptive_(config.initial_threshold, config.min_motion_th, config.max_range, config.min_threshold) {
   if (config.imu_integration != "samples" && config.imu_integration != "average")
     throw Error("odometry imu_integration must be samples or average", config.imu_integration);
+  if (config.lidar_only_registration != "sweep" && config.lidar_only_registration != "rigid")
+    throw Error("odometry lidar_only_registration must be sweep or rigid", config.lidar_only_registration);
 }
 
 void LidarInertialOdometry::initialise(double t_end) {
@@ -81,33 +82,28 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
   const TimedPoints frame = to_base_frame(scan, T_base_lidar_, config_.min_range, config_.max_range);
   if (poses_.empty()) return first_frame(frame.points, frame.start, frame.end);
 
-  const double t_prev = times_.back();
   const Prediction prediction = predict(frame.end);
-  const std::vector<Eigen::Vector3d> deskewed = deskew(frame.points, frame.times, prediction, frame.end);
-  // Double downsampling and registration (D4.4 §2.2.2, eq. 11-16).
-  auto [merge, keypoints] = double_downsample(deskewed, config_.voxel_size);
-  const double sigma = adaptive_.threshold();
-  const bool gravity = gravity_term(prediction);
-  const RegistrationResult reg = register_keypoints(keypoints, prediction, sigma, gravity);
-  // The pose at the first point, from the motion model (for redeskew()).
-  const SE3 start_pose = prediction.imu_used ? reg.pose * prediction.model.delta(frame.end - t_prev).inverse() *
-                                                   prediction.model.delta(frame.start - t_prev)
-                                             : reg.pose * SE3::exp((frame.start - frame.end) * prediction.xi);
+  const Registered r = prediction.imu_used || !sweep_lidar_only_ ? register_rigid(frame, prediction)
+                                                                 : register_lidar_only(frame, prediction);
+  const RegistrationResult& reg = r.reg;
+  const double dt = frame.end - times_.back();
+  sweep_xi_.reset();
+  if (r.sweep_start && dt > 1e-6) sweep_xi_ = Vector6d((r.sweep_start->inverse() * reg.pose).log() / dt);
   update_state(prediction, reg.pose, frame.end);
-  map_.update(merge, reg.pose);
+  if (prediction.imu_used || map_update_due(reg.pose)) map_.update(r.merge, reg.pose), last_map_update_ = reg.pose;
 
   FrameResult out;
   out.pose = reg.pose;
   out.time = frame.end;
   out.start_time = frame.start;
-  out.start_pose = start_pose;
-  out.keypoints = std::move(keypoints);
+  out.start_pose = r.start_pose;
+  out.keypoints = std::move(r.keypoints);
   out.imu_used = prediction.imu_used;
-  out.gravity_term = gravity;
+  out.gravity_term = r.gravity;
   out.imu_gap = prediction.imu_gap;
   out.iterations = reg.iterations;
   out.correspondences = reg.correspondences;
-  out.threshold = sigma;
+  out.threshold = r.sigma;
   out.beta = reg.beta;
   poses_.push_back(reg.pose), times_.push_back(frame.end);
   while (!imu_.empty() && imu_.front().t < frame.end - 1.0) imu_.pop_front();
@@ -126,11 +122,76 @@ FrameResult LidarInertialOdometry::first_frame(const std::vector<Eigen::Vector3d
   out.pose = out.start_pose = T0;
   auto [merge, keypoints] = double_downsample(points, config_.voxel_size);
   map_.update(merge, T0);
+  last_map_update_ = T0;
   out.keypoints = std::move(keypoints);
   out.imu_used = config_.use_imu && standstill_at_start_;
   poses_.push_back(T0), times_.push_back(t_end);
   velocity_filter_.reset(T0.translation(), standstill_at_start_ ? 0.01 : 1.0);
   return out;
+}
+
+// D4.4 §2.2.1-2.2.2: deskew with the motion model (IMU, else constant velocity), double
+// downsampling, ICP with the gravity term and the motion prior.
+LidarInertialOdometry::Registered LidarInertialOdometry::register_rigid(const TimedPoints& f,
+                                                                       const Prediction& p) const {
+  const double t_prev = times_.back();
+  const std::vector<Eigen::Vector3d> deskewed = deskew(f.points, f.times, p, f.end);
+  Registered r;
+  std::tie(r.merge, r.keypoints) = double_downsample(deskewed, config_.voxel_size);
+  r.sigma = adaptive_.threshold();
+  r.gravity = gravity_term(p);
+  r.reg = register_keypoints(r.keypoints, p, r.sigma, r.gravity);
+  if (!p.imu_used && config_.fine_threshold > 0.0 && r.sigma > config_.fine_threshold) {  // coarse to fine
+    const int coarse = r.reg.iterations;
+    IcpOptions fine = icp_options(config_.fine_threshold);
+    fine.plane_radius = config_.plane_radius;
+    r.reg = register_points(r.keypoints, map_, r.reg.pose, fine);
+    r.reg.iterations += coarse;
+  }
+  // The pose at the first point, from the motion model (for redeskew()).
+  r.start_pose = p.imu_used ? r.reg.pose * p.model.delta(f.end - t_prev).inverse() * p.model.delta(f.start - t_prev)
+                            : r.reg.pose * SE3::exp((f.start - f.end) * p.xi);
+  return r;
+}
+
+// LiDAR-only (no IMU, or an IMU gap): keypoints selected on the constant-velocity deskew, then the
+// sweep registered with its own motion (register_sweep), coarse (adaptive sigma) to fine
+// (fine_threshold); merge points and keypoints deskewed with the registered start and end poses.
+LidarInertialOdometry::Registered LidarInertialOdometry::register_lidar_only(const TimedPoints& f,
+                                                                            const Prediction& p) const {
+  const double t_prev = times_.back(), dt = f.end - t_prev;
+  const DownsampleIndices idx = double_downsample_indices(deskew(f.points, f.times, p, f.end), config_.voxel_size);
+  const auto sweep_of = [&](const std::vector<std::size_t>& which) {
+    Sweep s;
+    for (std::size_t k : which)
+      s.points.push_back(f.points[k]), s.alpha.push_back(dt > 1e-6 ? std::clamp((f.times[k] - t_prev) / dt, 0.0, 1.0) : 1.0);
+    return s;
+  };
+  const Sweep keys = sweep_of(idx.keypoints);
+  SweepPrior prior;
+  prior.T_start = poses_.back();
+  prior.kappa_rotation = config_.sweep_start_kappa;
+  prior.kappa_translation = config_.sweep_start_kappa;
+  Registered r;
+  r.sigma = adaptive_.threshold();
+  SweepResult sw = register_sweep(keys, map_, poses_.back(), p.pose, icp_options(r.sigma), prior);
+  if (config_.fine_threshold > 0.0 && r.sigma > config_.fine_threshold) {
+    const int coarse = sw.iterations;
+    sw = register_sweep(keys, map_, sw.start, sw.end, icp_options(config_.fine_threshold), prior);
+    sw.iterations += coarse;
+  }
+  if (false) {
+    const Vector6d ds = (poses_.back().inverse() * sw.start).log(), de = (poses_.back().inverse() * sw.end).log(), pe = (poses_.back().inverse() * p.pose).log();
+    std::fprintf(stderr, "  start-prev %+.4f %+.4f %+.4f | %+.5f %+.5f %+.5f  end-prev %+.4f %+.4f %+.4f | %+.5f %+.5f %+.5f pred %+.4f %+.4f %+.4f it %d\n",
+      ds(0), ds(1), ds(2), ds(3), ds(4), ds(5), de(0), de(1), de(2), de(3), de(4), de(5), pe(0), pe(1), pe(2), sw.iterations);
+  }
+  r.reg.pose = sw.end, r.reg.iterations = sw.iterations, r.reg.converged = sw.converged;
+  r.reg.correspondences = sw.correspondences, r.reg.chi_icp = sw.chi_icp;
+  r.merge = sweep_of(idx.merge).deskewed(sw.start, sw.end);
+  r.keypoints = keys.deskewed(sw.start, sw.end);
+  r.start_pose = dt > 1e-6 ? interpolate(sw.start, sw.end, (f.start - t_prev) / dt) : sw.end;
+  r.sweep_start = sw.start;
+  return r;
 }
 
 // Motion from the last scan end to t_end: the IMU motion model (D4.4 §2.1, eq. 7-9) where the
@@ -153,7 +214,9 @@ LidarInertialOdometry::Prediction LidarInertialOdometry::predict(double t_end) c
       p.imu_gap = true;
     }
   }
-  if (!p.imu_used && poses_.size() >= 2) {
+  if (!p.imu_used && sweep_xi_) {
+    p.xi = *sweep_xi_;  // the last sweep's own motion (LiDAR only)
+  } else if (!p.imu_used && poses_.size() >= 2) {
     const double dtp = times_.back() - times_[times_.size() - 2];
     if (dtp > 1e-6) p.xi = (poses_[poses_.size() - 2].inverse() * T_prev).log() / dtp;
   }
@@ -179,11 +242,7 @@ bool LidarInertialOdometry::gravity_term(const Prediction& p) const {
 // the adaptive threshold sigma, the gravity term and, with IMU, the motion prior.
 RegistrationResult LidarInertialOdometry::register_keypoints(const std::vector<Eigen::Vector3d>& keypoints,
                                                              const Prediction& p, double sigma, bool gravity) const {
-  IcpOptions opt;
-  opt.max_correspondence_distance = 3.0 * sigma;
-  opt.kernel_scale = sigma / 3.0;
-  opt.max_iterations = config_.max_num_iterations;
-  opt.convergence_criterion = config_.convergence_criterion;
+  const IcpOptions opt = icp_options(sigma);
   GravityPrior gp;
   gp.enabled = gravity;
   gp.acc_B = p.avg.acc_B;
@@ -195,6 +254,24 @@ RegistrationResult LidarInertialOdometry::register_keypoints(const std::vector<E
   prior.kappa_rotation = config_.prior_kappa_rotation;
   prior.kappa_translation = config_.prior_kappa_translation;
   return register_points(keypoints, map_, p.pose, opt, gp, prior);
+}
+
+// LiDAR only: the map takes a scan once the platform moved map_update_distance or turned
+// map_update_angle since the last one it took. Updated every scan, the map's nearest points are the
+// previous scan's own rings, and the registration follows that scan's error (docs/RESULTS.md).
+bool LidarInertialOdometry::map_update_due(const SE3& pose) const {
+  const SE3 d = last_map_update_.inverse() * pose;
+  return d.translation().norm() >= config_.map_update_distance || d.so3().log().norm() >= config_.map_update_angle;
+}
+
+// KISS-ICP: correspondences within 3 sigma, Geman-McClure kernel scale sigma / 3.
+IcpOptions LidarInertialOdometry::icp_options(double sigma) const {
+  IcpOptions opt;
+  opt.max_correspondence_distance = 3.0 * sigma;
+  opt.kernel_scale = sigma / 3.0;
+  opt.max_iterations = config_.max_num_iterations;
+  opt.convergence_criterion = config_.convergence_criterion;
+  return opt;
 }
 
 // After registration to `pose` at t_end: the adaptive threshold, the gyro bias and the velocity.

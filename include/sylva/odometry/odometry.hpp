@@ -4,6 +4,7 @@
 // local map with the gravity term, update the map.
 #include <cstddef>
 #include <deque>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,6 +36,13 @@ struct FrameResult {
   double beta = 0.0;         // eq. 15
 };
 
+// A scan's points in the base frame with absolute times, range-filtered (register_frame's input).
+struct TimedPoints {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> times;
+  double start = 0.0, end = 0.0;  // first and last point time
+};
+
 class LidarInertialOdometry {
  public:
   // T_base_lidar, T_base_imu: sensor poses in the base frame (extrinsics, eq. 3).
@@ -60,6 +68,14 @@ class LidarInertialOdometry {
     Vector6d xi = Vector6d::Zero();  // without: constant body twist per second
     SE3 pose;                        // predicted T^N_B at scan end
   };
+  struct Registered {  // one scan registered: what the map, the result and the state need
+    RegistrationResult reg;
+    std::vector<Eigen::Vector3d> merge, keypoints;  // deskewed with the registered motion (LiDAR only)
+    SE3 start_pose;                                 // T^N_B at the first point
+    std::optional<SE3> sweep_start;                 // LiDAR only: registered pose at the previous scan end
+    double sigma = 0.0;                             // adaptive threshold used
+    bool gravity = false;                           // eq. 13 applied
+  };
   // register_frame() steps, in order.
   void initialise(double t_end);
   FrameResult first_frame(const std::vector<Eigen::Vector3d>& points, double t_start, double t_end);
@@ -67,12 +83,17 @@ class LidarInertialOdometry {
   std::vector<Eigen::Vector3d> deskew(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
                                       const Prediction& prediction, double t_end) const;
   bool gravity_term(const Prediction& prediction) const;
+  Registered register_rigid(const TimedPoints& frame, const Prediction& prediction) const;
+  Registered register_lidar_only(const TimedPoints& frame, const Prediction& prediction) const;
+  IcpOptions icp_options(double sigma) const;
+  bool map_update_due(const SE3& pose) const;
   RegistrationResult register_keypoints(const std::vector<Eigen::Vector3d>& keypoints, const Prediction& prediction,
                                         double sigma, bool gravity) const;
   void update_state(const Prediction& prediction, const SE3& pose, double t_end);
 
   OdometryConfig config_;
   bool integrate_samples_;  // config_.imu_integration, decided once (not a string compare per scan)
+  bool sweep_lidar_only_;   // config_.lidar_only_registration == "sweep"
   SE3 T_base_lidar_, T_base_imu_;
   VoxelHashMap map_;
   AdaptiveThreshold adaptive_;
@@ -83,6 +104,8 @@ class LidarInertialOdometry {
   bool initialised_ = false;
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_N_ = Eigen::Vector3d::Zero();  // base velocity at the last scan end
+  SE3 last_map_update_;                // pose of the last scan the map took
+  std::optional<Vector6d> sweep_xi_;  // LiDAR only: the last sweep's body twist per second
   VelocityFilter velocity_filter_;                          // with IMU: velocity_N_ from here
   SO3 initial_rotation_;
   bool standstill_at_start_ = false;
