@@ -3,14 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <tuple>
 
 #include "sylva/core/error.hpp"
 #include "sylva/odometry/deskew.hpp"
 #include "sylva/odometry/preprocessing.hpp"
-#include "sylva/odometry/sweep_registration.hpp"
 
 namespace sylva::odometry {
 namespace {
@@ -46,15 +43,12 @@ LidarInertialOdometry::LidarInertialOdometry(const OdometryConfig& config, const
                                              const SE3& T_base_imu)
     : config_(config),
       integrate_samples_(config.imu_integration == "samples"),
-      sweep_lidar_only_(config.lidar_only_registration == "sweep"),
       T_base_lidar_(T_base_lidar),
       T_base_imu_(T_base_imu),
       map_(config.voxel_size, config.max_range, config.max_points_per_voxel),
       adaptive_(config.initial_threshold, config.min_motion_th, config.max_range, config.min_threshold) {
   if (config.imu_integration != "samples" && config.imu_integration != "average")
     throw Error("odometry imu_integration must be samples or average", config.imu_integration);
-  if (config.lidar_only_registration != "sweep" && config.lidar_only_registration != "rigid")
-    throw Error("odometry lidar_only_registration must be sweep or rigid", config.lidar_only_registration);
 }
 
 void LidarInertialOdometry::initialise(double t_end) {
@@ -83,12 +77,8 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
   if (poses_.empty()) return first_frame(frame.points, frame.start, frame.end);
 
   const Prediction prediction = predict(frame.end);
-  const Registered r = prediction.imu_used || !sweep_lidar_only_ ? register_rigid(frame, prediction)
-                                                                 : register_lidar_only(frame, prediction);
+  Registered r = register_scan(frame, prediction);
   const RegistrationResult& reg = r.reg;
-  const double dt = frame.end - times_.back();
-  sweep_xi_.reset();
-  if (r.sweep_start && dt > 1e-6) sweep_xi_ = Vector6d((r.sweep_start->inverse() * reg.pose).log() / dt);
   update_state(prediction, reg.pose, frame.end);
   if (prediction.imu_used || map_update_due(reg.pose)) map_.update(r.merge, reg.pose), last_map_update_ = reg.pose;
 
@@ -131,67 +121,49 @@ FrameResult LidarInertialOdometry::first_frame(const std::vector<Eigen::Vector3d
 }
 
 // D4.4 §2.2.1-2.2.2: deskew with the motion model (IMU, else constant velocity), double
-// downsampling, ICP with the gravity term and the motion prior.
-LidarInertialOdometry::Registered LidarInertialOdometry::register_rigid(const TimedPoints& f,
-                                                                       const Prediction& p) const {
+// downsampling, ICP with the gravity term and the motion prior; LiDAR only, refine_lidar_only().
+LidarInertialOdometry::Registered LidarInertialOdometry::register_scan(const TimedPoints& f, const Prediction& p) const {
   const double t_prev = times_.back();
-  const std::vector<Eigen::Vector3d> deskewed = deskew(f.points, f.times, p, f.end);
   Registered r;
-  std::tie(r.merge, r.keypoints) = double_downsample(deskewed, config_.voxel_size);
+  std::tie(r.merge, r.keypoints) = double_downsample(deskew(f.points, f.times, p, f.end), config_.voxel_size);
   r.sigma = adaptive_.threshold();
   r.gravity = gravity_term(p);
-  r.reg = register_keypoints(r.keypoints, p, r.sigma, r.gravity);
-  if (!p.imu_used && config_.fine_threshold > 0.0 && r.sigma > config_.fine_threshold) {  // coarse to fine
-    const int coarse = r.reg.iterations;
-    IcpOptions fine = icp_options(config_.fine_threshold);
-    fine.plane_radius = config_.plane_radius;
-    r.reg = register_points(r.keypoints, map_, r.reg.pose, fine);
-    r.reg.iterations += coarse;
-  }
+  r.xi = p.xi;
+  if (!p.imu_used && config_.lidar_only_deskew_iterations > 0 && f.end - t_prev > 1e-6)
+    refine_lidar_only(f, p, r);
+  else
+    r.reg = register_keypoints(r.keypoints, p, r.sigma, r.gravity);
   // The pose at the first point, from the motion model (for redeskew()).
   r.start_pose = p.imu_used ? r.reg.pose * p.model.delta(f.end - t_prev).inverse() * p.model.delta(f.start - t_prev)
-                            : r.reg.pose * SE3::exp((f.start - f.end) * p.xi);
+                            : r.reg.pose * SE3::exp((f.start - f.end) * r.xi);
   return r;
 }
 
-// LiDAR-only (no IMU, or an IMU gap): keypoints selected on the constant-velocity deskew, then the
-// sweep registered with its own motion (register_sweep), coarse (adaptive sigma) to fine
-// (fine_threshold); merge points and keypoints deskewed with the registered start and end poses.
-LidarInertialOdometry::Registered LidarInertialOdometry::register_lidar_only(const TimedPoints& f,
-                                                                            const Prediction& p) const {
-  const double t_prev = times_.back(), dt = f.end - t_prev;
-  const DownsampleIndices idx = double_downsample_indices(deskew(f.points, f.times, p, f.end), config_.voxel_size);
-  const auto sweep_of = [&](const std::vector<std::size_t>& which) {
-    Sweep s;
-    for (std::size_t k : which)
-      s.points.push_back(f.points[k]), s.alpha.push_back(dt > 1e-6 ? std::clamp((f.times[k] - t_prev) / dt, 0.0, 1.0) : 1.0);
-    return s;
-  };
-  const Sweep keys = sweep_of(idx.keypoints);
-  SweepPrior prior;
-  prior.T_start = poses_.back();
-  prior.kappa_rotation = config_.sweep_start_kappa;
-  prior.kappa_translation = config_.sweep_start_kappa;
-  Registered r;
-  r.sigma = adaptive_.threshold();
-  SweepResult sw = register_sweep(keys, map_, poses_.back(), p.pose, icp_options(r.sigma), prior);
-  if (config_.fine_threshold > 0.0 && r.sigma > config_.fine_threshold) {
-    const int coarse = sw.iterations;
-    sw = register_sweep(keys, map_, sw.start, sw.end, icp_options(config_.fine_threshold), prior);
-    sw.iterations += coarse;
+// LiDAR only (no IMU, or an IMU gap; issue 26). A walking sensor changes its yaw rate by up to
+// 0.25 rad/s from one sweep to the next (gait sway, look-arounds): the constant-velocity deskew
+// bends the scan by up to 1.4 deg and rigid ICP follows the bend (RPE 8 % on backpack-forest, as
+// KISS-ICP's 9 %). So: a coarse registration (keypoints thinned by coarse_keypoint_factor, the
+// adaptive sigma) from the prediction, then lidar_only_deskew_iterations times: deskew again with
+// the registered rotation rate, register again from there with sigma <= fine_threshold. The
+// translation rate stays the prediction's: taking it from the registration too feeds the previous
+// pose's error back into this one with gain about -1 (3 iterations diverged). docs/RESULTS.md.
+void LidarInertialOdometry::refine_lidar_only(const TimedPoints& f, const Prediction& p, Registered& r) const {
+  const double dt = f.end - times_.back();
+  const std::vector<Eigen::Vector3d> coarse =
+      config_.coarse_keypoint_factor > 1.0
+          ? voxel_downsample(r.keypoints, config_.coarse_keypoint_factor * 1.5 * config_.voxel_size)
+          : r.keypoints;
+  r.reg = register_points(coarse, map_, p.pose, icp_options(r.sigma));
+  Prediction q = p;
+  const IcpOptions fine = icp_options(std::min(r.sigma, config_.fine_threshold));
+  for (int pass = 0; pass < config_.lidar_only_deskew_iterations; ++pass) {
+    q.xi.tail<3>() = (poses_.back().so3().inverse() * r.reg.pose.so3()).log() / dt;  // registered rotation rate
+    std::tie(r.merge, r.keypoints) = double_downsample(deskew(f.points, f.times, q, f.end), config_.voxel_size);
+    const int before = r.reg.iterations;
+    r.reg = register_points(r.keypoints, map_, r.reg.pose, fine);
+    r.reg.iterations += before;
   }
-  if (false) {
-    const Vector6d ds = (poses_.back().inverse() * sw.start).log(), de = (poses_.back().inverse() * sw.end).log(), pe = (poses_.back().inverse() * p.pose).log();
-    std::fprintf(stderr, "  start-prev %+.4f %+.4f %+.4f | %+.5f %+.5f %+.5f  end-prev %+.4f %+.4f %+.4f | %+.5f %+.5f %+.5f pred %+.4f %+.4f %+.4f it %d\n",
-      ds(0), ds(1), ds(2), ds(3), ds(4), ds(5), de(0), de(1), de(2), de(3), de(4), de(5), pe(0), pe(1), pe(2), sw.iterations);
-  }
-  r.reg.pose = sw.end, r.reg.iterations = sw.iterations, r.reg.converged = sw.converged;
-  r.reg.correspondences = sw.correspondences, r.reg.chi_icp = sw.chi_icp;
-  r.merge = sweep_of(idx.merge).deskewed(sw.start, sw.end);
-  r.keypoints = keys.deskewed(sw.start, sw.end);
-  r.start_pose = dt > 1e-6 ? interpolate(sw.start, sw.end, (f.start - t_prev) / dt) : sw.end;
-  r.sweep_start = sw.start;
-  return r;
+  r.xi = q.xi;
 }
 
 // Motion from the last scan end to t_end: the IMU motion model (D4.4 §2.1, eq. 7-9) where the
@@ -214,9 +186,7 @@ LidarInertialOdometry::Prediction LidarInertialOdometry::predict(double t_end) c
       p.imu_gap = true;
     }
   }
-  if (!p.imu_used && sweep_xi_) {
-    p.xi = *sweep_xi_;  // the last sweep's own motion (LiDAR only)
-  } else if (!p.imu_used && poses_.size() >= 2) {
+  if (!p.imu_used && poses_.size() >= 2) {
     const double dtp = times_.back() - times_[times_.size() - 2];
     if (dtp > 1e-6) p.xi = (poses_[poses_.size() - 2].inverse() * T_prev).log() / dtp;
   }

@@ -30,21 +30,15 @@ std::vector<Eigen::Vector3d> range_filter(const std::vector<Eigen::Vector3d>& po
   return out;
 }
 
-std::vector<std::size_t> voxel_downsample_indices(const std::vector<Eigen::Vector3d>& points, double voxel_size) {
+std::vector<Eigen::Vector3d> voxel_downsample(const std::vector<Eigen::Vector3d>& points, double voxel_size) {
   KeyTable seen(points.size() / 4);
-  std::vector<std::size_t> out;
+  std::vector<Eigen::Vector3d> out;
   out.reserve(points.size() / 4 + 1);
   const double inv = 1.0 / voxel_size;
-  for (std::size_t i = 0; i < points.size(); ++i) {
+  for (const auto& p : points) {
     const std::int32_t next = std::int32_t(seen.size());
-    if (seen.insert(pack_key(voxel_key(points[i], inv)), next) == next) out.push_back(i);  // first point of its voxel
+    if (seen.insert(pack_key(voxel_key(p, inv)), next) == next) out.push_back(p);  // first point of its voxel
   }
-  return out;
-}
-
-std::vector<Eigen::Vector3d> voxel_downsample(const std::vector<Eigen::Vector3d>& points, double voxel_size) {
-  std::vector<Eigen::Vector3d> out;
-  for (std::size_t i : voxel_downsample_indices(points, voxel_size)) out.push_back(points[i]);
   return out;
 }
 
@@ -55,14 +49,4 @@ std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3d>> double_dow
   return {std::move(merge), std::move(keypoints)};
 }
 
-DownsampleIndices double_downsample_indices(const std::vector<Eigen::Vector3d>& points, double voxel_size) {
-  DownsampleIndices d;
-  d.merge = voxel_downsample_indices(points, 0.5 * voxel_size);
-  std::vector<Eigen::Vector3d> merge(d.merge.size());
-  for (std::size_t k = 0; k < d.merge.size(); ++k) merge[k] = points[d.merge[k]];
-  for (std::size_t k : voxel_downsample_indices(merge, 1.5 * voxel_size)) d.keypoints.push_back(d.merge[k]);
-  return d;
-}
-
 }  // namespace sylva::odometry
-

@@ -25,43 +25,28 @@ struct Accumulator {
   }
 };
 
-// One correspondence into the sums with Geman-McClure weight (KISS-ICP): r = p - m (eq. 11), or
-// r = n^T (p - m) on a plane; J = d(exp(dx) p)/d dx at dx = 0, dx = [rho; phi].
-template <int R>
-void accumulate(Accumulator& acc, const Eigen::Matrix<double, R, 1>& res, const Eigen::Matrix<double, R, 6>& J, double k) {
-  const double r2 = res.squaredNorm();
-  const double w = k * k / ((k + r2) * (k + r2));
-  acc.H.noalias() += w * J.transpose() * J;
-  acc.b.noalias() += w * J.transpose() * res;
-  acc.chi += r2;
-  ++acc.n;
-}
-
-// One linearisation: correspondences within max_distance, point-to-point or point-to-plane.
+// One linearisation: correspondences within max_distance, Geman-McClure weights.
 Accumulator linearise(const std::vector<Eigen::Vector3d>& keypoints, const VoxelHashMap& map, const SE3& T,
-                      const IcpOptions& opt) {
-  const double max_distance = opt.max_correspondence_distance, kernel = opt.kernel_scale;
+                      double max_distance, double kernel) {
+  const double k2 = kernel * kernel;
   // Fixed grain + simple partitioning: the same split and summation order on every run.
   return tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, keypoints.size(), 256), Accumulator{},
       [&](const tbb::blocked_range<std::size_t>& r, Accumulator acc) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) {
           const Eigen::Vector3d p = T * keypoints[i];
+          const auto [m, d] = map.closest_neighbor(p, max_distance);
+          if (!(d < max_distance)) continue;
+          const Eigen::Vector3d res = p - m;  // eq. 11
+          const double r2 = res.squaredNorm();
+          const double w = k2 / ((kernel + r2) * (kernel + r2));  // Geman-McClure (KISS-ICP)
           Eigen::Matrix<double, 3, 6> J;
           J.leftCols<3>().setIdentity();
-          J.rightCols<3>() = -hat(p);
-          if (opt.plane_radius > 0.0) {
-            const VoxelHashMap::Surface s = map.closest_surface(p, max_distance, opt.plane_radius);
-            if (!(s.distance < max_distance)) continue;
-            if (s.planarity >= opt.min_planarity) {
-              accumulate<1>(acc, Eigen::Matrix<double, 1, 1>(s.normal.dot(p - s.point)), s.normal.transpose() * J, kernel);
-              continue;
-            }
-            accumulate<3>(acc, p - s.point, J, kernel);
-            continue;
-          }
-          const auto [m, d] = map.closest_neighbor(p, max_distance);
-          if (d < max_distance) accumulate<3>(acc, p - m, J, kernel);
+          J.rightCols<3>() = -hat(p);  // d(exp(dx) p)/d dx at dx = 0, dx = [rho; phi]
+          acc.H.noalias() += w * J.transpose() * J;
+          acc.b.noalias() += w * J.transpose() * res;
+          acc.chi += r2;
+          ++acc.n;
         }
         return acc;
       },
@@ -79,7 +64,7 @@ RegistrationResult register_points(const std::vector<Eigen::Vector3d>& keypoints
   SE3 T = initial_guess;
   double w_rot = 0.0, w_trans = 0.0;
   for (int it = 0; it < opt.max_iterations; ++it) {
-    const Accumulator acc = linearise(keypoints, map, T, opt);
+    const Accumulator acc = linearise(keypoints, map, T, opt.max_correspondence_distance, opt.kernel_scale);
     out.iterations = it + 1;
     out.correspondences = acc.n;
     if (acc.n < 6) break;

@@ -4,9 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <tuple>
-
-#include <Eigen/Eigenvalues>
 
 #include "sylva/odometry/preprocessing.hpp"
 
@@ -126,34 +123,6 @@ std::pair<Eigen::Vector3d, double> VoxelHashMap::closest_neighbor(const Eigen::V
     }
   }
   return {best, found ? std::sqrt(best_d2) : std::numeric_limits<double>::infinity()};
-}
-
-VoxelHashMap::Surface VoxelHashMap::closest_surface(const Eigen::Vector3d& q, double max_distance, double radius) const {
-  Surface out;
-  std::tie(out.point, out.distance) = closest_neighbor(q, max_distance);
-  if (!(out.distance < max_distance)) return out;
-  const VoxelKey c = voxel_key(out.point, inv_voxel_size_);
-  const double r2 = radius * radius;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-  int n = 0;
-  for (const auto& d : kNeighbourhood27) {
-    const std::int32_t v = find(VoxelKey(c.x() + d[0], c.y() + d[1], c.z() + d[2]));
-    if (v < 0) continue;
-    const Eigen::Vector3d* block = &points_[std::size_t(v) * cap_];
-    for (std::uint16_t k = 0; k < counts_[v]; ++k) {
-      const Eigen::Vector3d e = block[k] - out.point;
-      if (e.squaredNorm() > r2) continue;
-      sum += e, outer.noalias() += e * e.transpose(), ++n;
-    }
-  }
-  if (n < 5) return out;
-  const Eigen::Vector3d mean = sum / double(n);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(outer / double(n) - mean * mean.transpose());
-  const Eigen::Vector3d l = es.eigenvalues();  // ascending
-  out.normal = es.eigenvectors().col(0);
-  out.planarity = l(2) > 0.0 ? (l(1) - l(0)) / l(2) : 0.0;
-  return out;
 }
 
 }  // namespace sylva::odometry

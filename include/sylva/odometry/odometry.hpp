@@ -4,7 +4,6 @@
 // local map with the gravity term, update the map.
 #include <cstddef>
 #include <deque>
-#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -70,9 +69,9 @@ class LidarInertialOdometry {
   };
   struct Registered {  // one scan registered: what the map, the result and the state need
     RegistrationResult reg;
-    std::vector<Eigen::Vector3d> merge, keypoints;  // deskewed with the registered motion (LiDAR only)
+    std::vector<Eigen::Vector3d> merge, keypoints;  // deskewed as registered
     SE3 start_pose;                                 // T^N_B at the first point
-    std::optional<SE3> sweep_start;                 // LiDAR only: registered pose at the previous scan end
+    Vector6d xi = Vector6d::Zero();                 // without IMU: the body twist the final deskew used
     double sigma = 0.0;                             // adaptive threshold used
     bool gravity = false;                           // eq. 13 applied
   };
@@ -83,8 +82,8 @@ class LidarInertialOdometry {
   std::vector<Eigen::Vector3d> deskew(const std::vector<Eigen::Vector3d>& points, const std::vector<double>& times,
                                       const Prediction& prediction, double t_end) const;
   bool gravity_term(const Prediction& prediction) const;
-  Registered register_rigid(const TimedPoints& frame, const Prediction& prediction) const;
-  Registered register_lidar_only(const TimedPoints& frame, const Prediction& prediction) const;
+  Registered register_scan(const TimedPoints& frame, const Prediction& prediction) const;
+  void refine_lidar_only(const TimedPoints& frame, const Prediction& prediction, Registered& r) const;
   IcpOptions icp_options(double sigma) const;
   bool map_update_due(const SE3& pose) const;
   RegistrationResult register_keypoints(const std::vector<Eigen::Vector3d>& keypoints, const Prediction& prediction,
@@ -93,7 +92,6 @@ class LidarInertialOdometry {
 
   OdometryConfig config_;
   bool integrate_samples_;  // config_.imu_integration, decided once (not a string compare per scan)
-  bool sweep_lidar_only_;   // config_.lidar_only_registration == "sweep"
   SE3 T_base_lidar_, T_base_imu_;
   VoxelHashMap map_;
   AdaptiveThreshold adaptive_;
@@ -105,7 +103,6 @@ class LidarInertialOdometry {
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_N_ = Eigen::Vector3d::Zero();  // base velocity at the last scan end
   SE3 last_map_update_;                // pose of the last scan the map took
-  std::optional<Vector6d> sweep_xi_;  // LiDAR only: the last sweep's body twist per second
   VelocityFilter velocity_filter_;                          // with IMU: velocity_N_ from here
   SO3 initial_rotation_;
   bool standstill_at_start_ = false;

@@ -37,11 +37,6 @@ struct IcpOptions {
   double kernel_scale = 0.3;
   int max_iterations = 500;
   double convergence_criterion = 1e-4;
-  // Point-to-plane where the map is a plane: the residual along the normal of the map points within
-  // plane_radius of the closest one (VoxelHashMap::closest_surface) when their planarity reaches
-  // min_planarity, else point-to-point. 0: point-to-point only (KISS-ICP, D4.4 eq. 11).
-  double plane_radius = 0.0;
-  double min_planarity = 0.5;
 };
 
 struct RegistrationResult {

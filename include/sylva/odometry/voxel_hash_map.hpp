@@ -45,16 +45,6 @@ class VoxelHashMap {
   std::pair<Eigen::Vector3d, double> closest_neighbor(
       const Eigen::Vector3d& q, double max_distance = std::numeric_limits<double>::infinity()) const;
 
-  // The closest point as closest_neighbor, and the surface there: the normal (smallest principal
-  // axis) of the map points within `radius` of it among the 27 voxels, and its planarity
-  // (lambda_2 - lambda_1) / lambda_3 of their covariance (0: no plane; fewer than 5 points: 0).
-  struct Surface {
-    Eigen::Vector3d point = Eigen::Vector3d::Zero(), normal = Eigen::Vector3d::Zero();
-    double distance = std::numeric_limits<double>::infinity();
-    double planarity = 0.0;
-  };
-  Surface closest_surface(const Eigen::Vector3d& q, double max_distance, double radius) const;
-
  private:
   double voxel_size_, inv_voxel_size_, max_distance_;
   int max_points_per_voxel_;
