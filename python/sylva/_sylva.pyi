@@ -49,6 +49,11 @@ class OdometryConfig(_Section):
     gyro_bias_gain: float
     velocity_accel_noise: float
     velocity_position_noise: float
+    lidar_only_deskew_iterations: int
+    coarse_keypoint_factor: float
+    fine_threshold: float
+    map_update_distance: float
+    map_update_angle: float
     max_imu_gap_s: float
     estimate_gyro_bias: bool
     standstill_gyro_th: float
