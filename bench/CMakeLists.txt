@@ -37,3 +37,8 @@ target_compile_definitions(sylva_bench_learning PRIVATE SYLVA_SHARED_DATA="${SYL
 add_executable(sylva_bench_pipeline bench_pipeline.cpp)
 target_link_libraries(sylva_bench_pipeline PRIVATE sylva_pipeline sylva_sim)
 target_compile_definitions(sylva_bench_pipeline PRIVATE SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The odometry alone on a sequence with truth: ATE/RPE, per-frame error, IMU gaps, config overrides
+# (issues 24, 26; docs/RESULTS.md "Odometry").
+add_executable(sylva_bench_odometry bench_odometry.cpp)
+target_link_libraries(sylva_bench_odometry PRIVATE sylva_odometry sylva_eval sylva_io)

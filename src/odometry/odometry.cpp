@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "sylva/core/error.hpp"
 #include "sylva/odometry/deskew.hpp"
@@ -13,12 +14,6 @@ namespace {
 
 // A scan's points range-filtered in the LiDAR frame, then in the base frame (D4.4 §2.2: B =
 // LiDAR frame from here on), with absolute times; a scan without times is instantaneous at stamp.
-struct TimedPoints {
-  std::vector<Eigen::Vector3d> points;
-  std::vector<double> times;
-  double start = 0.0, end = 0.0;  // first and last point time
-};
-
 TimedPoints to_base_frame(const PointCloud& scan, const SE3& T_base_lidar, double min_range, double max_range) {
   const std::vector<std::size_t> idx = range_filter_indices(scan.xyz, min_range, max_range);
   TimedPoints f;
@@ -47,11 +42,11 @@ SO3 gravity_aligned_rotation(const Eigen::Vector3d& a) {
 LidarInertialOdometry::LidarInertialOdometry(const OdometryConfig& config, const SE3& T_base_lidar,
                                              const SE3& T_base_imu)
     : config_(config),
+      integrate_samples_(config.imu_integration == "samples"),
       T_base_lidar_(T_base_lidar),
       T_base_imu_(T_base_imu),
       map_(config.voxel_size, config.max_range, config.max_points_per_voxel),
-      adaptive_(config.initial_threshold, config.min_motion_th, config.max_range, config.min_threshold),
-      integrate_samples_(config.imu_integration == "samples") {
+      adaptive_(config.initial_threshold, config.min_motion_th, config.max_range, config.min_threshold) {
   if (config.imu_integration != "samples" && config.imu_integration != "average")
     throw Error("odometry imu_integration must be samples or average", config.imu_integration);
 }
@@ -81,33 +76,24 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
   const TimedPoints frame = to_base_frame(scan, T_base_lidar_, config_.min_range, config_.max_range);
   if (poses_.empty()) return first_frame(frame.points, frame.start, frame.end);
 
-  const double t_prev = times_.back();
   const Prediction prediction = predict(frame.end);
-  const std::vector<Eigen::Vector3d> deskewed = deskew(frame.points, frame.times, prediction, frame.end);
-  // Double downsampling and registration (D4.4 §2.2.2, eq. 11-16).
-  auto [merge, keypoints] = double_downsample(deskewed, config_.voxel_size);
-  const double sigma = adaptive_.threshold();
-  const bool gravity = gravity_term(prediction);
-  const RegistrationResult reg = register_keypoints(keypoints, prediction, sigma, gravity);
-  // The pose at the first point, from the motion model (for redeskew()).
-  const SE3 start_pose = prediction.imu_used ? reg.pose * prediction.model.delta(frame.end - t_prev).inverse() *
-                                                   prediction.model.delta(frame.start - t_prev)
-                                             : reg.pose * SE3::exp((frame.start - frame.end) * prediction.xi);
+  Registered r = register_scan(frame, prediction);
+  const RegistrationResult& reg = r.reg;
   update_state(prediction, reg.pose, frame.end);
-  map_.update(merge, reg.pose);
+  if (prediction.imu_used || map_update_due(reg.pose)) map_.update(r.merge, reg.pose), last_map_update_ = reg.pose;
 
   FrameResult out;
   out.pose = reg.pose;
   out.time = frame.end;
   out.start_time = frame.start;
-  out.start_pose = start_pose;
-  out.keypoints = std::move(keypoints);
+  out.start_pose = r.start_pose;
+  out.keypoints = std::move(r.keypoints);
   out.imu_used = prediction.imu_used;
-  out.gravity_term = gravity;
+  out.gravity_term = r.gravity;
   out.imu_gap = prediction.imu_gap;
   out.iterations = reg.iterations;
   out.correspondences = reg.correspondences;
-  out.threshold = sigma;
+  out.threshold = r.sigma;
   out.beta = reg.beta;
   poses_.push_back(reg.pose), times_.push_back(frame.end);
   while (!imu_.empty() && imu_.front().t < frame.end - 1.0) imu_.pop_front();
@@ -126,11 +112,58 @@ FrameResult LidarInertialOdometry::first_frame(const std::vector<Eigen::Vector3d
   out.pose = out.start_pose = T0;
   auto [merge, keypoints] = double_downsample(points, config_.voxel_size);
   map_.update(merge, T0);
+  last_map_update_ = T0;
   out.keypoints = std::move(keypoints);
   out.imu_used = config_.use_imu && standstill_at_start_;
   poses_.push_back(T0), times_.push_back(t_end);
   velocity_filter_.reset(T0.translation(), standstill_at_start_ ? 0.01 : 1.0);
   return out;
+}
+
+// D4.4 §2.2.1-2.2.2: deskew with the motion model (IMU, else constant velocity), double
+// downsampling, ICP with the gravity term and the motion prior; LiDAR only, refine_lidar_only().
+LidarInertialOdometry::Registered LidarInertialOdometry::register_scan(const TimedPoints& f, const Prediction& p) const {
+  const double t_prev = times_.back();
+  Registered r;
+  std::tie(r.merge, r.keypoints) = double_downsample(deskew(f.points, f.times, p, f.end), config_.voxel_size);
+  r.sigma = adaptive_.threshold();
+  r.gravity = gravity_term(p);
+  r.xi = p.xi;
+  if (!p.imu_used && config_.lidar_only_deskew_iterations > 0 && f.end - t_prev > 1e-6)
+    refine_lidar_only(f, p, r);
+  else
+    r.reg = register_keypoints(r.keypoints, p, r.sigma, r.gravity);
+  // The pose at the first point, from the motion model (for redeskew()).
+  r.start_pose = p.imu_used ? r.reg.pose * p.model.delta(f.end - t_prev).inverse() * p.model.delta(f.start - t_prev)
+                            : r.reg.pose * SE3::exp((f.start - f.end) * r.xi);
+  return r;
+}
+
+// LiDAR only (no IMU, or an IMU gap; issue 26). A walking sensor changes its yaw rate by up to
+// 0.25 rad/s from one sweep to the next (gait sway, look-arounds): the constant-velocity deskew
+// bends the scan by up to 1.4 deg and rigid ICP follows the bend (RPE 8 % on backpack-forest, as
+// KISS-ICP's 9 %). So: a coarse registration (keypoints thinned by coarse_keypoint_factor, the
+// adaptive sigma) from the prediction, then lidar_only_deskew_iterations times: deskew again with
+// the registered rotation rate, register again from there with sigma <= fine_threshold. The
+// translation rate stays the prediction's: taking it from the registration too feeds the previous
+// pose's error back into this one with gain about -1 (3 iterations diverged). docs/RESULTS.md.
+void LidarInertialOdometry::refine_lidar_only(const TimedPoints& f, const Prediction& p, Registered& r) const {
+  const double dt = f.end - times_.back();
+  const std::vector<Eigen::Vector3d> coarse =
+      config_.coarse_keypoint_factor > 1.0
+          ? voxel_downsample(r.keypoints, config_.coarse_keypoint_factor * 1.5 * config_.voxel_size)
+          : r.keypoints;
+  r.reg = register_points(coarse, map_, p.pose, icp_options(r.sigma));
+  Prediction q = p;
+  const IcpOptions fine = icp_options(std::min(r.sigma, config_.fine_threshold));
+  for (int pass = 0; pass < config_.lidar_only_deskew_iterations; ++pass) {
+    q.xi.tail<3>() = (poses_.back().so3().inverse() * r.reg.pose.so3()).log() / dt;  // registered rotation rate
+    std::tie(r.merge, r.keypoints) = double_downsample(deskew(f.points, f.times, q, f.end), config_.voxel_size);
+    const int before = r.reg.iterations;
+    r.reg = register_points(r.keypoints, map_, r.reg.pose, fine);
+    r.reg.iterations += before;
+  }
+  r.xi = q.xi;
 }
 
 // Motion from the last scan end to t_end: the IMU motion model (D4.4 §2.1, eq. 7-9) where the
@@ -179,11 +212,7 @@ bool LidarInertialOdometry::gravity_term(const Prediction& p) const {
 // the adaptive threshold sigma, the gravity term and, with IMU, the motion prior.
 RegistrationResult LidarInertialOdometry::register_keypoints(const std::vector<Eigen::Vector3d>& keypoints,
                                                              const Prediction& p, double sigma, bool gravity) const {
-  IcpOptions opt;
-  opt.max_correspondence_distance = 3.0 * sigma;
-  opt.kernel_scale = sigma / 3.0;
-  opt.max_iterations = config_.max_num_iterations;
-  opt.convergence_criterion = config_.convergence_criterion;
+  const IcpOptions opt = icp_options(sigma);
   GravityPrior gp;
   gp.enabled = gravity;
   gp.acc_B = p.avg.acc_B;
@@ -195,6 +224,24 @@ RegistrationResult LidarInertialOdometry::register_keypoints(const std::vector<E
   prior.kappa_rotation = config_.prior_kappa_rotation;
   prior.kappa_translation = config_.prior_kappa_translation;
   return register_points(keypoints, map_, p.pose, opt, gp, prior);
+}
+
+// LiDAR only: the map takes a scan once the platform moved map_update_distance or turned
+// map_update_angle since the last one it took. Updated every scan, the map's nearest points are the
+// previous scan's own rings, and the registration follows that scan's error (docs/RESULTS.md).
+bool LidarInertialOdometry::map_update_due(const SE3& pose) const {
+  const SE3 d = last_map_update_.inverse() * pose;
+  return d.translation().norm() >= config_.map_update_distance || d.so3().log().norm() >= config_.map_update_angle;
+}
+
+// KISS-ICP: correspondences within 3 sigma, Geman-McClure kernel scale sigma / 3.
+IcpOptions LidarInertialOdometry::icp_options(double sigma) const {
+  IcpOptions opt;
+  opt.max_correspondence_distance = 3.0 * sigma;
+  opt.kernel_scale = sigma / 3.0;
+  opt.max_iterations = config_.max_num_iterations;
+  opt.convergence_criterion = config_.convergence_criterion;
+  return opt;
 }
 
 // After registration to `pose` at t_end: the adaptive threshold, the gyro bias and the velocity.
