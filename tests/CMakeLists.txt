@@ -72,6 +72,11 @@ foreach(t ${SYLVA_MAP_TESTS})
   sylva_add_test(${name} ${t} sylva_map sylva_sim sylva_io TBB::tbb octomap octomath nlohmann_json::nlohmann_json)
   add_dependencies(${name} sylva)  # test_map_cli runs the binary
 endforeach()
+# The AVX-512 comparison as an entry of its own: a skip message marks a whole CTest entry skipped,
+# failures included, so on a CPU without AVX-512 the AVX2 comparison must not share its entry.
+set_tests_properties(test_map_simd PROPERTIES ENVIRONMENT "GTEST_FILTER=-*avx512")
+add_test(NAME test_map_simd_avx512 COMMAND test_map_simd --gtest_brief=1 --gtest_filter=*avx512)
+set_tests_properties(test_map_simd_avx512 PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 file(GLOB SYLVA_FUSION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fusion/test_*.cpp)
 foreach(t ${SYLVA_FUSION_TESTS})
   get_filename_component(name ${t} NAME_WE)

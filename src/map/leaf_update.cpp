@@ -1,5 +1,6 @@
 // Occupancy updates per leaf (leaf_update.hpp): per 64-voxel word with SSE2 and a lane-mask
-// table, or per 32 voxels with AVX-512 BW masked adds (chosen at run time).
+// table (the scalar path: SSE2 is part of x86-64), per 16 voxels with AVX2 lane masks made from
+// the bits, or per 32 voxels with AVX-512 BW masked adds (chosen at run time).
 #include "leaf_update.hpp"
 
 #include <algorithm>
@@ -69,16 +70,46 @@ std::size_t update_leaf_avx512(std::int16_t* v, const std::uint64_t free[8], con
   }
   return frees;
 }
+
+// The 16 bits of a half word as 16 int16 lane masks: broadcast, AND with each lane's bit, compare.
+__attribute__((target("avx2"))) inline __m256i lane_masks16(unsigned bits, __m256i lane_bit) {
+  const __m256i b = _mm256_set1_epi16(std::int16_t(bits));
+  return _mm256_cmpeq_epi16(_mm256_and_si256(b, lane_bit), lane_bit);
+}
+
+__attribute__((target("avx2,popcnt")))
+std::size_t update_leaf_avx2(std::int16_t* v, const std::uint64_t free[8], const std::uint64_t hit[8],
+                             const OccupancyUpdate& u) {
+  const __m256i vm = _mm256_set1_epi16(u.miss), vh = _mm256_set1_epi16(u.hit);
+  const __m256i vlo = _mm256_set1_epi16(u.lo), vhi = _mm256_set1_epi16(u.hi);
+  const __m256i lane_bit = _mm256_setr_epi16(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192,
+                                             16384, std::int16_t(-32768));
+  std::size_t frees = 0;
+  for (int w = 0; w < 8; ++w) {
+    frees += std::size_t(_mm_popcnt_u64(free[w]));
+    for (int q = 0; q < 4; ++q) {
+      const unsigned f = unsigned(free[w] >> (16 * q)) & 0xFFFFu, k = unsigned(hit[w] >> (16 * q)) & 0xFFFFu;
+      if (!(f | k)) continue;
+      std::int16_t* p = v + 64 * w + 16 * q;
+      const __m256i d = _mm256_or_si256(_mm256_and_si256(lane_masks16(f, lane_bit), vm),
+                                        _mm256_and_si256(lane_masks16(k, lane_bit), vh));
+      __m256i x = _mm256_add_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)), d);
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm256_min_epi16(_mm256_max_epi16(x, vlo), vhi));
+    }
+  }
+  return frees;
+}
 #endif
 
 }  // namespace
 
 std::size_t update_leaf(std::int16_t* v, const std::uint64_t free[8], const std::uint64_t hit[8],
-                        const OccupancyUpdate& u, bool avx512) {
+                        const OccupancyUpdate& u, SimdPath path) {
 #if defined(__x86_64__)
-  if (avx512) return update_leaf_avx512(v, free, hit, u);
+  if (path == SimdPath::Avx512) return update_leaf_avx512(v, free, hit, u);
+  if (path == SimdPath::Avx2) return update_leaf_avx2(v, free, hit, u);
 #endif
-  (void)avx512;
+  (void)path;
   std::size_t frees = 0;
   for (int w = 0; w < 8; ++w) {
     frees += std::size_t(std::popcount(free[w]));

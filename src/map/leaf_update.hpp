@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "sylva/map/simd.hpp"
+
 namespace sylva::map::detail {
 
 struct OccupancyUpdate {
@@ -13,9 +15,9 @@ struct OccupancyUpdate {
 };
 
 // v: the leaf's 512 values in VDB order; free and hit: 8 words of 64 voxel bits (word x, bit
-// y * 8 + z). Returns the number of free updates. AVX-512 BW where `avx512` (avx512_available()),
-// else SSE2 / scalar; the same values.
+// y * 8 + z). Returns the number of free updates. AVX-512 BW, AVX2 or SSE2 / scalar by `path`
+// (which the CPU must run, simd_supported()); the same values.
 std::size_t update_leaf(std::int16_t* v, const std::uint64_t free[8], const std::uint64_t hit[8],
-                        const OccupancyUpdate& u, bool avx512);
+                        const OccupancyUpdate& u, SimdPath path);
 
 }  // namespace sylva::map::detail

@@ -1,10 +1,11 @@
 #pragma once
-// A batch of ray set-ups in structure-of-arrays form and the two walks over it: scalar, and
-// AVX-512 over 8 rays at a time (docs/DECISIONS.md "Map"). Both mark the same voxels.
+// A batch of ray set-ups in structure-of-arrays form and the walks over it: scalar, and AVX2 and
+// AVX-512 over 8 rays at a time (docs/DECISIONS.md "Map"). All mark the same voxels.
 #include <cstddef>
 #include <vector>
 
 #include "ray_marks.hpp"
+#include "sylva/map/simd.hpp"
 
 namespace sylva::map::detail {
 
@@ -41,9 +42,17 @@ inline std::size_t walk_rays_scalar(BlockMarks& m, const RayBatch& b) {
   for (std::size_t i = 0; i < b.size(); ++i) steps += std::size_t(walk_ray(m, b[i]));
   return steps;
 }
-// Needs avx512_available().
+// Need simd_supported(SimdPath::Avx512) and simd_supported(SimdPath::Avx2) respectively.
 std::size_t walk_rays_avx512(BlockMarks& m, const RayBatch& b);
-// AVX-512 F, VL, DQ, BW and BMI2 on this CPU (runtime check, the build targets plain x86-64).
-bool avx512_available();
+std::size_t walk_rays_avx2(BlockMarks& m, const RayBatch& b);
+
+inline std::size_t walk_rays(BlockMarks& m, const RayBatch& b, SimdPath path) {
+  switch (path) {
+    case SimdPath::Avx512: return walk_rays_avx512(m, b);
+    case SimdPath::Avx2: return walk_rays_avx2(m, b);
+    case SimdPath::Scalar: break;
+  }
+  return walk_rays_scalar(m, b);
+}
 
 }  // namespace sylva::map::detail

@@ -1,6 +1,7 @@
 // Scan integration into the VDB map (D4.4 §4): mark, merge, apply.
 #include "sylva/map/vdb_map.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <bit>
 #include <chrono>
@@ -90,7 +91,7 @@ struct VdbMap::Scratch {
     detail::RayBatch batch;
     std::uint64_t scan = ~std::uint64_t(0);
   };
-  bool simd = detail::avx512_available();
+  SimdPath simd = default_simd_path();
   tbb::enumerable_thread_specific<Local> locals;
   std::uint64_t scan = 0;
   std::vector<std::array<float, 3>> ends;
@@ -182,8 +183,7 @@ std::size_t cast_rays(const ScanFrame& f, std::uint64_t scan, VdbMap::Scratch& s
       const std::uint64_t off = std::uint64_t(((x & 7) << 6) | ((y & 7) << 3) | (z & 7));
       s.hits[i] = (((b << 9) | off) << 24) | i;
     }
-    const std::size_t local_steps = s.simd ? detail::walk_rays_avx512(m, batch) : detail::walk_rays_scalar(m, batch);
-    steps += local_steps;
+    steps += detail::walk_rays(m, batch, s.simd);
   });
   return steps.load();
 }
@@ -243,8 +243,8 @@ void collect_hits(const std::vector<float>& logits, detail::BlockMarks& master, 
 
 }  // namespace
 
-void VdbMap::set_simd(bool on) { scratch_->simd = on && detail::avx512_available(); }
-bool VdbMap::simd() const { return scratch_->simd; }
+void VdbMap::set_simd(SimdPath path) { scratch_->simd = std::min(path, best_simd_path()); }
+SimdPath VdbMap::simd() const { return scratch_->simd; }
 
 IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& origin,
                                    const std::vector<float>& logits) {

@@ -289,7 +289,7 @@ void map_outputs(json& j, const SystemRequest& r, const Pipeline& P, const Plan&
   j["map"] = {{"voxels_occupied", occupied.size()}, {"voxels_known", vdb.num_known()},
               {"voxels_traversable", acc.traversable}, {"memory_mb", vdb.memory_mb()},
               {"voxel_size_m", vdb.config().voxel_size}, {"max_range_m", vdb.config().max_range},
-              {"points", P.map->points()}};
+              {"points", P.map->points()}, {"simd", map::to_string(vdb.simd())}};
   if (P.voxels && P.voxels->used()) {
     j["map"]["voxel_traversability_accuracy"] = acc.accuracy();
     j["map"]["voxels_evaluated"] = acc.evaluated;

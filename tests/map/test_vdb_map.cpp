@@ -252,60 +252,6 @@ TEST(VdbMap, DeterministicForAnyThreadCount) {
   EXPECT_TRUE(one == four);
 }
 
-// The AVX-512 walk (8 rays per step, lanes refilled as rays end) and leaf update against the
-// scalar ones: the same voxels and log-odds after scans that reach both clamps, the same step
-// counts, on random rays plus the cases where ties and rounding decide (axis-parallel rays,
-// exact diagonals, ends on voxel faces, negative keys, rays past max_range or inside one voxel).
-TEST(VdbMap, SimdAndScalarWalksAgree) {
-  sm::VdbMap probe;
-  if (!probe.simd()) GTEST_SKIP() << "no AVX-512 on this CPU: only the scalar walk runs";
-  std::mt19937 rng(11);
-  sm::MapConfig c;
-  c.max_range = 6.0;
-  std::vector<std::vector<Vector3d>> scans;
-  std::vector<Vector3d> origins;
-  for (int s = 0; s < 6; ++s) {
-    const Vector3d o(-0.3 + 0.1 * s, 0.2, s % 2 ? 0.0 : 0.05);  // on voxel faces every other scan
-    std::vector<Vector3d> pts = random_points(rng, o, 4000, 8.0);
-    for (int a = 0; a < 3; ++a)
-      for (double len : {-2.35, -0.1, 0.1, 0.3, 1.0, 7.5}) {
-        Vector3d p = o;
-        p[a] += len;
-        pts.push_back(p);  // axis-parallel
-        pts.push_back(o + Vector3d(len, len, a == 0 ? len : -len));  // diagonal, ties at corners
-      }
-    pts.push_back(o + Vector3d(0.01, 0.01, 0.01));  // same voxel as the origin
-    for (int i = 0; i < 200; ++i)  // ends on voxel faces
-      pts.emplace_back(0.1 * int(rng() % 80) - 4.0, 0.1 * int(rng() % 80) - 4.0, 0.1 * int(rng() % 20) - 1.0);
-    for (Vector3d& p : pts) p = p.cast<float>().cast<double>();
-    scans.push_back(pts);
-    origins.push_back(o.cast<float>().cast<double>());
-  }
-  auto build = [&](bool simd, std::vector<std::size_t>& steps) {
-    sm::VdbMap map(c);
-    map.set_simd(simd);
-    EXPECT_EQ(map.simd(), simd);
-    for (std::size_t s = 0; s < scans.size(); ++s) {
-      const sm::IntegrationStats st = map.integrate(scans[s], origins[s]);
-      steps.insert(steps.end(), {st.ray_steps, st.free_voxels, st.hit_voxels});
-    }
-    std::vector<std::tuple<int, int, int, int>> dump;
-    map.for_each_known([&](const Vector3i& k, std::int16_t l) { dump.emplace_back(k.x(), k.y(), k.z(), l); });
-    return dump;
-  };
-  std::vector<std::size_t> steps_simd, steps_scalar;
-  const auto simd = build(true, steps_simd), scalar = build(false, steps_scalar);
-  ASSERT_GT(simd.size(), 100000u);
-  EXPECT_TRUE(simd == scalar) << simd.size() << " vs " << scalar.size() << " known voxels";
-  EXPECT_EQ(steps_simd, steps_scalar);
-  // Both clamps reached (the leaf updates clamp per lane).
-  sm::VdbMap ref(c);
-  std::size_t at_lo = 0, at_hi = 0;
-  for (const auto& [x, y, z, l] : simd) at_lo += l == ref.clamp_min_fixed(), at_hi += l == ref.clamp_max_fixed();
-  EXPECT_GT(at_lo, 100u);
-  EXPECT_GT(at_hi, 0u);
-}
-
 TEST(VdbMap, TraversabilityIsMeanLogitPerScanSummedOverScans) {
   sm::VdbMap map;
   const Vector3d o(0.05, 0.05, 0.05);

@@ -13,6 +13,7 @@
 
 #include "sylva/core/point_cloud.hpp"
 #include "sylva/map/config.hpp"
+#include "sylva/map/simd.hpp"
 
 namespace sylva::map {
 
@@ -83,10 +84,11 @@ class VdbMap {
   void save(const std::string& path) const;
   static VdbMap load(const std::string& path);
 
-  // Ray casting on 8 rays at a time with AVX-512 where the CPU has it (the default), else the
-  // scalar walk; both carve the same voxels. simd(): whether the AVX-512 walk is in use.
-  void set_simd(bool on);
-  bool simd() const;
+  // The ray walk and leaf updates on 8 rays at a time with AVX-512 or AVX2, or scalar; all give
+  // the same map (sylva/map/simd.hpp). A new map takes default_simd_path() (SYLVA_SIMD, else the
+  // fastest the CPU runs); set_simd() forces a path, capped at best_simd_path().
+  void set_simd(SimdPath path);
+  SimdPath simd() const;
 
   const MapConfig& config() const { return config_; }
   // Fixed-point updates derived from the config.

@@ -1,8 +1,8 @@
 // The ray walk of ray_marks.hpp on 8 rays at once with AVX-512 (D4.4 §4.2 free space). Lanes
 // step in lock-step; a lane whose ray ends takes the next ray of the batch (expand-load), so
 // lanes stay busy whatever the ray lengths. The double comparisons and sums are the scalar
-// walk's, lane by lane, so both mark the same voxels (tests/map: SIMD vs scalar). Compiled for
-// AVX-512 per function and chosen at run time.
+// walk's, lane by lane, so both mark the same voxels (tests/map: SimdPaths). Compiled for
+// AVX-512 per function and chosen at run time (sylva/map/simd.hpp); ray_avx2.cpp is the AVX2 twin.
 #include <algorithm>
 #include <bit>
 
@@ -17,13 +17,6 @@
 namespace sylva::map::detail {
 
 #if defined(__x86_64__)
-
-bool avx512_available() {
-  static const bool ok = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
-                         __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
-                         __builtin_cpu_supports("bmi2");
-  return ok;
-}
 
 __attribute__((target("avx512f,avx512vl,avx512dq,avx512bw,bmi,bmi2,popcnt")))
 std::size_t walk_rays_avx512(BlockMarks& m, const RayBatch& b) {
@@ -106,7 +99,6 @@ std::size_t walk_rays_avx512(BlockMarks& m, const RayBatch& b) {
 }
 #else
 
-bool avx512_available() { return false; }
 std::size_t walk_rays_avx512(BlockMarks& m, const RayBatch& b) { return walk_rays_scalar(m, b); }
 
 #endif
