@@ -37,3 +37,7 @@ target_compile_definitions(sylva_bench_learning PRIVATE SYLVA_SHARED_DATA="${SYL
 add_executable(sylva_bench_pipeline bench_pipeline.cpp)
 target_link_libraries(sylva_bench_pipeline PRIVATE sylva_pipeline sylva_sim)
 target_compile_definitions(sylva_bench_pipeline PRIVATE SYLVA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Two maps voxel for voxel: a windowed run's tiles against an unbounded run's map.vdb (issue 22).
+add_executable(sylva_compare_maps compare_maps.cpp)
+target_link_libraries(sylva_compare_maps PRIVATE sylva_map)

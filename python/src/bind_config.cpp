@@ -132,6 +132,7 @@ void bind_config(py::module_& m) {
   bind_section<odometry::OdometryConfig>(m, "OdometryConfig", "LiDAR-inertial odometry settings (odometry/config.hpp, D4.4 §2).");
   bind_section<learning::NetConfig>(m, "NetConfig", "A new network's shape (learning/config.hpp); a trained model carries its own.");
   bind_section<learning::TrainConfig>(m, "TrainConfig", "Training settings (learning/config.hpp).");
+  bind_section<map::MapWindowConfig>(m, "MapWindowConfig", "The map's rolling window (map/config.hpp, issue 22).");
   bind_section<map::MapConfig>(m, "MapConfig", "Occupancy + traversability map settings (map/config.hpp, D4.4 §4).");
   bind_section<fusion::FusionConfig>(m, "FusionConfig", "Camera-LiDAR fusion settings (fusion/fusion.hpp).");
   bind_section<fusion::NoiseConfig>(m, "NoiseConfig", "Ground-truth segmentation noise (fusion/segmentation.hpp).");

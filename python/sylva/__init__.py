@@ -30,6 +30,7 @@ from ._sylva import (  # noqa: F401  (the public API)
     FusionConfig,
     GridConfig,
     MapConfig,
+    MapWindowConfig,
     NetConfig,
     NoiseConfig,
     Odometry,
@@ -56,7 +57,7 @@ __version__ = _sylva.__version__
 
 __all__ = [
     "Classifier", "Cloud", "Config", "DnnConfig", "ElevationMapConfig", "Error", "FileError", "Frame",
-    "FrameIterator", "FusionConfig", "GridConfig", "MapConfig", "NetConfig", "NoiseConfig", "Odometry",
+    "FrameIterator", "FusionConfig", "GridConfig", "MapConfig", "MapWindowConfig", "NetConfig", "NoiseConfig", "Odometry",
     "OdometryConfig", "Registration", "RunnerConfig", "SegmentationConfig", "SemanticGrid", "Source",
     "TrainConfig", "VdbMap", "default_config_yaml", "default_model_path", "deskew", "label_scores", "open",
     "pose_at", "read", "read_cloud", "run", "simulate", "__version__",

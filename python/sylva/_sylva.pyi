@@ -80,6 +80,13 @@ class TrainConfig(_Section):
     @staticmethod
     def load(path: str) -> "TrainConfig": ...
 
+class MapWindowConfig(_Section):
+    radius: float
+    @staticmethod
+    def from_yaml(text: str) -> "MapWindowConfig": ...
+    @staticmethod
+    def load(path: str) -> "MapWindowConfig": ...
+
 class MapConfig(_Section):
     voxel_size: float
     max_range: float
@@ -89,6 +96,7 @@ class MapConfig(_Section):
     clamp_min: float
     clamp_max: float
     score_clamp: float
+    window: MapWindowConfig
     @staticmethod
     def from_yaml(text: str) -> "MapConfig": ...
     @staticmethod

@@ -17,6 +17,7 @@
 #include "leaf_update.hpp"
 #include "ray_batch.hpp"
 #include "sylva/core/error.hpp"
+#include "window.hpp"
 
 namespace sylva::map {
 
@@ -46,6 +47,9 @@ VdbMap::VdbMap(const MapConfig& config) : config_(config), grids_(std::make_uniq
       std::abs(log_odds(config.clamp_min)) * kLogOddsScale > 32000 ||
       std::abs(log_odds(config.clamp_max)) * kLogOddsScale > 32000)
     throw Error("map clamps must lie in (0, 0.5) and (0.5, 1) with |log-odds| < 15.6", "clamp_min/clamp_max");
+  if (!(config.window.radius == 0.0 || config.window.radius >= config.max_range))
+    throw Error("map window radius must be 0 (off) or at least max_range", "window.radius");
+  if (config.window.radius > 0.0) window_ = std::make_unique<Window>();
   hit_ = to_fixed(log_odds(config.prob_hit));
   miss_ = to_fixed(log_odds(config.prob_miss));
   lo_ = to_fixed(log_odds(config.clamp_min));
@@ -82,6 +86,8 @@ std::size_t cast_rays(const ScanFrame& f, std::uint64_t scan, VdbMap::Scratch& s
 detail::BlockMarks& merge_marks(const ScanFrame& f, std::uint64_t scan, VdbMap::Scratch& s);
 // Distinct hit voxels, sorted by voxel then point so that eq. (19) sums in a fixed order.
 void collect_hits(const std::vector<float>& logits, detail::BlockMarks& master, VdbMap::Scratch& s);
+// The distinct tiles (window.cpp) of the blocks in `order`.
+std::vector<VoxelKey> touched_tiles(const ScanFrame& f, const detail::BlockMarks& m, const std::vector<std::uint32_t>& order);
 
 }  // namespace
 
@@ -241,6 +247,18 @@ void collect_hits(const std::vector<float>& logits, detail::BlockMarks& master, 
   s.block_hits.resize(master.blocks().size());
 }
 
+std::vector<VoxelKey> touched_tiles(const ScanFrame& f, const detail::BlockMarks& m, const std::vector<std::uint32_t>& order) {
+  std::vector<VoxelKey> t;
+  for (std::uint32_t j : order) {  // x-major: runs of blocks share a tile
+    const VoxelKey k = tile_of(f.base + m.block_origin(m.ids()[j]));
+    if (t.empty() || t.back() != k) t.push_back(k);
+  }
+  const auto less = [](const VoxelKey& a, const VoxelKey& b) { return pack_key(a) < pack_key(b); };
+  std::sort(t.begin(), t.end(), less);
+  t.erase(std::unique(t.begin(), t.end()), t.end());
+  return t;
+}
+
 }  // namespace
 
 void VdbMap::set_simd(SimdPath path) { scratch_->simd = std::min(path, best_simd_path()); }
@@ -267,11 +285,12 @@ IntegrationStats VdbMap::integrate(const std::vector<Eigen::Vector3d>& points, c
   collect_hits(logits, master, s);
   stats.hit_voxels = s.hit_offset.size();
   stats.ms_hits = ms_since(t);
+  master.spatial_order(s.order);
+  if (window_) read_tiles(touched_tiles(f, master, s.order));  // before any update (window.cpp)
   // Apply: one update per marked voxel, hit beats miss; leaves found in parallel, new ones
   // linked into the trees afterwards (tree structure is only read in the parallel part).
   auto& blks = master.blocks();
   const auto& ids = master.ids();
-  master.spatial_order(s.order);
   s.new_occ.assign(blks.size(), nullptr);
   s.new_trav.assign(blks.size(), nullptr);
   OccTree& occ = grids_->occupancy->tree();

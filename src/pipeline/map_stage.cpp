@@ -22,6 +22,8 @@ void MapStage::process(Frame& f) {
   const auto t0 = std::chrono::steady_clock::now();
   f.world = world_points(f, T_base_lidar_);
   f.origin = (f.T_end * T_base_lidar_).translation();
+  // Bounded memory (issue 22): tiles beyond map.window.radius go to disk first (no-op when off).
+  map_.move_window(f.origin);
   // D4.4 eq. (17): each score fused as the logit of its clamped value; NaN: no score, not fused.
   map_.integrate(f.world, f.origin, map::score_logits(f.scores, map_.config().score_clamp));
   points_ += f.cloud.size();

@@ -78,11 +78,34 @@ std::vector<map::OccupiedVoxel> write_map(const std::string& out, const map::Vdb
   const fs::path o(out);
   std::vector<map::OccupiedVoxel> occupied = vdb.occupied_voxels();
   vdb.save((o / "map.vdb").string());
-  io::write_ply((o / "map.ply").string(), map::classified_cloud(vdb));
+  std::error_code ec;
+  fs::remove_all(o / "map_tiles", ec);  // an earlier windowed run's
+  io::write_ply((o / "map.ply").string(), map::classified_cloud(occupied));
   const double voxel = vdb.config().voxel_size;
   io::write_png((o / "traversability.png").string(), traversability_image(occupied, voxel, robot_height, &vdb));
   viz::write_map_figures(out, occupied, voxel, est, truth, &vdb, robot_height);  // figures/
   return occupied;
+}
+
+TiledMap write_tiled_map(const std::string& out, map::VdbMap& vdb, const io::Trajectory& est,
+                         const std::optional<io::Trajectory>& truth, double robot_height) {
+  const fs::path o(out);
+  TiledMap t;
+  t.memory_mb = vdb.memory_mb();
+  t.tiles = vdb.write_tiles((o / "map_tiles").string());
+  std::error_code ec;
+  fs::remove(o / "map.vdb", ec);  // an earlier unbounded run's
+  map::VdbMap::for_each_tile((o / "map_tiles").string(), [&](const map::VdbMap& tile) {
+    const std::vector<map::OccupiedVoxel> occ = tile.occupied_voxels();
+    t.occupied.insert(t.occupied.end(), occ.begin(), occ.end());
+    t.known += tile.num_known();
+  });
+  io::write_ply((o / "map.ply").string(), map::classified_cloud(t.occupied));
+  // No map in memory to mark the seen cells from: the top views show the scored voxels only.
+  const double voxel = vdb.config().voxel_size;
+  io::write_png((o / "traversability.png").string(), traversability_image(t.occupied, voxel, robot_height, nullptr));
+  viz::write_map_figures(out, t.occupied, voxel, est, truth, nullptr, robot_height);  // figures/
+  return t;
 }
 
 void write_grid_layers(const std::string& dir, const grid::GridMap& m) {

@@ -17,6 +17,16 @@ void write_trajectory(const std::string& out, const io::Trajectory& est, bool ki
 // views within robot_height above the ground); returns the occupied voxels (report, evaluation).
 std::vector<map::OccupiedVoxel> write_map(const std::string& out, const map::VdbMap& vdb, const io::Trajectory& est,
                                           const std::optional<io::Trajectory>& truth, double robot_height);
+// A windowed map (map.window.radius, issue 22): map_tiles/ (one .vdb per tile: the global map,
+// VdbMap::load opens the directory) instead of map.vdb, and the files above from the occupied
+// voxels gathered one tile at a time (memory: the window plus the occupied voxels).
+struct TiledMap {
+  std::vector<map::OccupiedVoxel> occupied;
+  std::size_t known = 0, tiles = 0;
+  double memory_mb = 0;  // the window's, at the end
+};
+TiledMap write_tiled_map(const std::string& out, map::VdbMap& vdb, const io::Trajectory& est,
+                         const std::optional<io::Trajectory>& truth, double robot_height);
 // DIR/NAME.npy + NAME.png for every output layer of the window, and elevation_vs_merged.png.
 void write_grid_layers(const std::string& dir, const grid::GridMap& window);
 // DIR/ with the recorded layers on the world raster, the truth masks and evaluation.png (ON Fig. 7).

@@ -279,17 +279,26 @@ void odometry_blocks(json& j, const Pipeline& P, const RunStats& stats) {
 // map.vdb, map.ply, figures/ and the report's "map" block.
 void map_outputs(json& j, const SystemRequest& r, const Pipeline& P, const Plan& p, const io::Trajectory& est,
                  const std::optional<io::Trajectory>& truth) {
-  const map::VdbMap& vdb = P.map->map();
+  map::VdbMap& vdb = P.map->map();
   // The figures look within robot height above the ground: the platform's, else 1 m.
-  const std::vector<map::OccupiedVoxel> occupied = write_map(r.out, vdb, est, truth, p.robot_height > 0 ? p.robot_height : 1.0);
+  const double robot_height = p.robot_height > 0 ? p.robot_height : 1.0;
+  TiledMap tiled;  // a windowed map's tiles (issue 22), else the whole map in memory
+  if (vdb.windowed()) tiled = write_tiled_map(r.out, vdb, est, truth, robot_height);
+  else tiled.occupied = write_map(r.out, vdb, est, truth, robot_height), tiled.known = vdb.num_known(), tiled.memory_mb = vdb.memory_mb();
+  const std::vector<map::OccupiedVoxel>& occupied = tiled.occupied;
   eval::VoxelAccuracy acc;
   if (P.voxels) acc = P.voxels->evaluate(occupied);
   else
     for (const map::OccupiedVoxel& v : occupied) acc.traversable += v.p_traversability > 0.5f;
-  j["map"] = {{"voxels_occupied", occupied.size()}, {"voxels_known", vdb.num_known()},
-              {"voxels_traversable", acc.traversable}, {"memory_mb", vdb.memory_mb()},
+  j["map"] = {{"voxels_occupied", occupied.size()}, {"voxels_known", tiled.known},
+              {"voxels_traversable", acc.traversable}, {"memory_mb", tiled.memory_mb},
               {"voxel_size_m", vdb.config().voxel_size}, {"max_range_m", vdb.config().max_range},
               {"points", P.map->points()}, {"simd", map::to_string(vdb.simd())}};
+  if (vdb.windowed()) {
+    const map::VdbMap::WindowStats w = vdb.window_stats();
+    j["map"]["window"] = {{"radius_m", vdb.config().window.radius}, {"tiles", tiled.tiles},
+                          {"tiles_written", w.tiles_written}, {"tiles_read", w.tiles_read}};
+  }
   if (P.voxels && P.voxels->used()) {
     j["map"]["voxel_traversability_accuracy"] = acc.accuracy();
     j["map"]["voxels_evaluated"] = acc.evaluated;

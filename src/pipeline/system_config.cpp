@@ -29,6 +29,8 @@ void validate_map(const map::MapConfig& c) {
   if (!(c.clamp_min > 0 && c.clamp_min < 0.5)) bad("map.clamp_min", "must lie in (0, 0.5)");
   if (!(c.clamp_max > 0.5 && c.clamp_max < 1)) bad("map.clamp_max", "must lie in (0.5, 1)");
   if (!(c.score_clamp > 0.5 && c.score_clamp < 1)) bad("map.score_clamp", "must lie in (0.5, 1)");
+  if (!(c.window.radius == 0 || c.window.radius >= c.max_range))
+    bad("map.window.radius", "must be 0 (off) or at least map.max_range");
 }
 
 void validate_fusion(const fusion::FusionConfig& c, const fusion::SegmentationConfig& s) {

@@ -81,8 +81,27 @@ class VdbMap {
   double memory_mb() const;  // both grids, OpenVDB's memUsage()
 
   // OpenVDB .vdb with the grids "occupancy" and "traversability" and the config as metadata.
+  // load() also opens a directory of tiles (write_tiles) as one map.
   void save(const std::string& path) const;
   static VdbMap load(const std::string& path);
+
+  // Rolling window (MapConfig::window, issue 22; off when the radius is 0). move_window() sends
+  // the tiles (128^3 voxels) whose nearest point lies farther than the radius from `sensor` to
+  // tile files on disk (a temporary directory under TMPDIR until write_tiles); integrate() reads
+  // back every tile its rays touch first, so memory plus disk always equal the unbounded map.
+  // Queries, memory_mb() and the counts see the tiles in memory only.
+  void move_window(const Eigen::Vector3d& sensor);
+  bool windowed() const { return window_ != nullptr; }
+  // Every tile in memory to disk too (it stays in memory), and all tile files into `dir`
+  // (tile_X_Y_Z.vdb, each a sylva map file): the global map; integrating may go on. Returns the
+  // number of tiles.
+  std::size_t write_tiles(const std::string& dir);
+  struct WindowStats {
+    std::size_t tiles_on_disk = 0, tiles_written = 0, tiles_read = 0;  // writes and reads so far
+  };
+  WindowStats window_stats() const;
+  // Each tile of a directory as a map of its own, one at a time (bounded memory).
+  static void for_each_tile(const std::string& dir, const std::function<void(const VdbMap&)>& visit);
 
   // The ray walk and leaf updates on 8 rays at a time with AVX-512 or AVX2, or scalar; all give
   // the same map (sylva/map/simd.hpp). A new map takes default_simd_path() (SYLVA_SIMD, else the
@@ -99,16 +118,23 @@ class VdbMap {
 
   struct Grids;    // the OpenVDB grids (src/map/grids.hpp)
   struct Scratch;  // per-thread ray blocks kept between scans (src/map/vdb_map.cpp)
+  struct Window;   // the tiles on disk (src/map/window.hpp)
 
  private:
+  // The tiles to their files, moved out of memory or (keep) copied.
+  void write_tiles_out(const std::vector<Eigen::Vector3i>& tiles, bool keep);
+  void read_tiles(const std::vector<Eigen::Vector3i>& tiles);
+
   MapConfig config_;
   std::int16_t hit_ = 0, miss_ = 0, lo_ = 0, hi_ = 0;
   std::unique_ptr<Grids> grids_;
   std::unique_ptr<Scratch> scratch_;
+  std::unique_ptr<Window> window_;
 };
 
 // The D4.4 §1 "traversability classified point cloud": voxel centres with extras p_occ, p_trav
 // and traversable (1/0).
 PointCloud classified_cloud(const VdbMap& map);
+PointCloud classified_cloud(const std::vector<OccupiedVoxel>& voxels);
 
 }  // namespace sylva::map

@@ -1,7 +1,8 @@
 #pragma once
 // The occupancy + traversability VDB map (D4.4 §4): the cloud moved to the world with the scan-end
 // pose, rays from the sensor origin, the scores fused as log-odds. Keeps the world points in the
-// frame (Frame::world) for the grid and the evaluation.
+// frame (Frame::world) for the grid and the evaluation. With map.window.radius the map's window
+// follows the sensor (VdbMap::move_window); Frame::map_memory_mb is then the window's memory.
 #include "sylva/map/vdb_map.hpp"
 #include "sylva/pipeline/frame_source.hpp"
 #include "sylva/pipeline/stage.hpp"
