@@ -16,4 +16,10 @@ void keep_freed_memory_in_heap() {
 #endif
 }
 
+void return_freed_memory() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 }  // namespace sylva

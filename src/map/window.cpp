@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "map_file.hpp"
+#include "sylva/core/allocator.hpp"
 #include "sylva/core/error.hpp"
 #include "window.hpp"
 
@@ -99,6 +100,7 @@ void VdbMap::write_tiles_out(const std::vector<VoxelKey>& tiles, bool keep) {
   if (tiles.empty() || keep) return;
   drop_empty_branches(grids_->occupancy->tree());
   drop_empty_branches(grids_->traversability->tree());
+  return_freed_memory();  // the tiles' leaves: else RSS keeps the window's peak (the heap keeps freed memory)
 }
 
 void VdbMap::read_tiles(const std::vector<VoxelKey>& tiles) {
