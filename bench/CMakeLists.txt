@@ -42,3 +42,7 @@ target_compile_definitions(sylva_bench_pipeline PRIVATE SYLVA_SOURCE_DIR="${PROJ
 # (issues 24, 26; docs/RESULTS.md "Odometry").
 add_executable(sylva_bench_odometry bench_odometry.cpp)
 target_link_libraries(sylva_bench_odometry PRIVATE sylva_odometry sylva_eval sylva_io)
+
+# Two maps voxel for voxel: a windowed run's tiles against an unbounded run's map.vdb (issue 22).
+add_executable(sylva_compare_maps compare_maps.cpp)
+target_link_libraries(sylva_compare_maps PRIVATE sylva_map)
