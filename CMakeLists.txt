@@ -79,6 +79,7 @@ add_subdirectory(src/fusion)
 add_subdirectory(src/learning)
 add_subdirectory(src/viz)
 add_subdirectory(src/pipeline)
+add_subdirectory(src/navigation)
 add_subdirectory(apps/sylva)
 add_subdirectory(web)
 

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "navigate_command.hpp"
 #include "pipeline_cli.hpp"
 #include "sylva/core/allocator.hpp"
 #include "sylva/core/error.hpp"
@@ -43,6 +44,8 @@ int main(int argc, char** argv) {
   const sylva::app::PipelineCommands commands = sylva::app::add_pipeline_commands(app, pipeline_args);
   sylva::app::ViewArgs view_args;
   CLI::App* view = add_view(app, view_args);
+  sylva::app::NavigateArgs navigate_args;
+  const sylva::app::NavigateCommands navigate = sylva::app::add_navigate_commands(app, navigate_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -57,7 +60,7 @@ int main(int argc, char** argv) {
   }
   if (app.get_subcommands().empty()) {
     std::cerr << "sylva: error: a command is required: info, convert, simulate, odometry, classify, fuse, map, grid, run, "
-                 "label-transfer, train, eval, config or view (run 'sylva --help')\n";
+                 "label-transfer, train, eval, config, view, navigate or navigate-bench (run 'sylva --help')\n";
     return 2;
   }
   const bool show_progress = !quiet && (progress || isatty(2));
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
     if (const int rc = sylva::app::run_tool(tools, tool_args, show_progress); rc >= 0) return rc;
     if (const int rc = sylva::app::run_pipeline_command(commands, pipeline_args, show_progress); rc >= 0) return rc;
     if (*view) return sylva::app::run_view(view_args);
+    if (const int rc = sylva::app::run_navigate_command(navigate, navigate_args, show_progress); rc >= 0) return rc;
   } catch (const sylva::Error& e) {
     std::cerr << "sylva: error: " << e.message() << "\n";
     return 1;

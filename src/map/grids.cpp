@@ -75,6 +75,27 @@ std::vector<OccupiedVoxel> VdbMap::occupied_voxels() const {
   return out;
 }
 
+std::vector<OccupiedVoxel> VdbMap::occupied_voxels(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) const {
+  std::vector<OccupiedVoxel> out;
+  auto occ = grids_->occupancy->getConstAccessor();
+  auto trav = grids_->traversability->getConstAccessor();
+  for (int x = lo.x(); x <= hi.x(); ++x)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int z = lo.z(); z <= hi.z(); ++z) {
+        const openvdb::Coord c(x, y, z);
+        std::int16_t o = 0;
+        if (!occ.probeValue(c, o) || o <= 0) continue;
+        OccupiedVoxel v;
+        v.key = {x, y, z};
+        v.center = center(v.key);
+        v.p_occupancy = float(probability(double(o) / kLogOddsScale));
+        float l = 0.0f;
+        if (trav.probeValue(c, l)) v.p_traversability = float(probability(double(l))), v.scored = true;
+        out.push_back(v);
+      }
+  return out;
+}
+
 void VdbMap::for_each_known(const std::function<void(const Eigen::Vector3i&, std::int16_t)>& visit) const {
   for (auto it = grids_->occupancy->tree().cbeginValueOn(); it; ++it) {
     const openvdb::Coord c = it.getCoord();

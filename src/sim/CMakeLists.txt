@@ -2,6 +2,7 @@ add_library(sylva_sim
   camera.cpp
   imu.cpp
   lidar.cpp
+  obstacles.cpp
   scene.cpp
   sequence.cpp
   trajectory.cpp

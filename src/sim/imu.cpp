@@ -12,27 +12,25 @@ const Eigen::Vector3d kGravityN(0.0, 0.0, -kGravity);  // g^N
 
 }  // namespace
 
-std::vector<ImuSample> simulate_imu(const PlatformTrajectory& traj, const SE3& T_base_imu, double rate_hz,
-                                    const ImuNoise& noise, std::uint64_t seed, double t0, double t1) {
-  std::vector<ImuSample> out;
-  if (!(rate_hz > 0.0) || !(t1 > t0)) return out;
-  Rng rng(seed);
-  const Eigen::Matrix3d R_BS = T_base_imu.rotation();
-  const Eigen::Vector3d& t_BS = T_base_imu.translation();
-
+ImuSimulator::ImuSimulator(const SE3& T_base_imu, double rate_hz, const ImuNoise& noise, std::uint64_t seed, double t0)
+    : T_base_imu_(T_base_imu), rate_hz_(rate_hz), t0_(t0), rng_(seed) {
   // Discrete noise of the continuous model at sample period dt = 1/rate:
   // white noise std = density * sqrt(rate), bias random walk step std = rw * sqrt(dt).
   const double dt = 1.0 / rate_hz;
-  const double gyro_white = noise.gyro_noise_density * std::sqrt(rate_hz);
-  const double acc_white = noise.accel_noise_density * std::sqrt(rate_hz);
-  const double gyro_walk = noise.gyro_bias_random_walk * std::sqrt(dt);
-  const double acc_walk = noise.accel_bias_random_walk * std::sqrt(dt);
-  Eigen::Vector3d b_g = rng.normal3(noise.gyro_bias_initial_std);
-  Eigen::Vector3d b_a = rng.normal3(noise.accel_bias_initial_std);
+  gyro_white_ = noise.gyro_noise_density * std::sqrt(rate_hz);
+  acc_white_ = noise.accel_noise_density * std::sqrt(rate_hz);
+  gyro_walk_ = noise.gyro_bias_random_walk * std::sqrt(dt);
+  acc_walk_ = noise.accel_bias_random_walk * std::sqrt(dt);
+  b_g_ = rng_.normal3(noise.gyro_bias_initial_std);
+  b_a_ = rng_.normal3(noise.accel_bias_initial_std);
+}
 
-  out.reserve(static_cast<std::size_t>(std::ceil((t1 - t0) * rate_hz)) + 1);
-  for (std::size_t k = 0;; ++k) {
-    const double t = t0 + static_cast<double>(k) / rate_hz;
+std::vector<ImuSample> ImuSimulator::sample_until(const PlatformTrajectory& traj, double t1) {
+  std::vector<ImuSample> out;
+  const Eigen::Matrix3d R_BS = T_base_imu_.rotation();
+  const Eigen::Vector3d& t_BS = T_base_imu_.translation();
+  for (;; ++k_) {
+    const double t = t0_ + static_cast<double>(k_) / rate_hz_;
     if (t >= t1) break;
     const MotionState s = traj.at(t);
     const Eigen::Matrix3d R_NB = s.pose.rotation();
@@ -46,13 +44,20 @@ std::vector<ImuSample> simulate_imu(const PlatformTrajectory& traj, const SE3& T
 
     ImuSample m;
     m.t = t;
-    m.gyro = omega_S + b_g + rng.normal3(gyro_white);
-    m.acc = a_S + b_a + rng.normal3(acc_white);
+    m.gyro = omega_S + b_g_ + rng_.normal3(gyro_white_);
+    m.acc = a_S + b_a_ + rng_.normal3(acc_white_);
     out.push_back(m);
-    b_g += rng.normal3(gyro_walk);
-    b_a += rng.normal3(acc_walk);
+    b_g_ += rng_.normal3(gyro_walk_);
+    b_a_ += rng_.normal3(acc_walk_);
   }
   return out;
+}
+
+std::vector<ImuSample> simulate_imu(const PlatformTrajectory& traj, const SE3& T_base_imu, double rate_hz,
+                                    const ImuNoise& noise, std::uint64_t seed, double t0, double t1) {
+  if (!(rate_hz > 0.0) || !(t1 > t0)) return {};
+  ImuSimulator imu(T_base_imu, rate_hz, noise, seed, t0);
+  return imu.sample_until(traj, t1);
 }
 
 }  // namespace sylva::sim

@@ -12,6 +12,7 @@
 #include "sylva/io/sequence.hpp"
 #include "sylva/io/trajectory.hpp"
 #include "sylva/sim/lidar.hpp"
+#include "sylva/sim/obstacles.hpp"
 #include "sylva/sim/random.hpp"
 #include "sylva/sim/scene.hpp"
 
@@ -52,31 +53,7 @@ std::vector<std::uint8_t> traversable_mask(const World& w, const io::RasterMeta&
           mask[std::size_t(row) * r.cols + col] = 0;
       }
   };
-  auto low = [&](const Eigen::Vector3f& p) { return p.z() - w.terrain.height(p.x(), p.y()) < robot_height; };
-  for (const Cone& c : w.cones) {
-    const auto l = c.label;
-    if (l != id(SemanticClass::Stem) && l != id(SemanticClass::Deadwood) && l != id(SemanticClass::Rock)) continue;
-    if (!low(c.p0) && !low(c.p1)) continue;
-    const double len = (c.p1 - c.p0).head<2>().norm();
-    const int steps = std::max(1, int(std::ceil(len / (0.5 * r.resolution))));
-    for (int s = 0; s <= steps; ++s) {
-      const double a = double(s) / steps;
-      const Eigen::Vector3f p = c.p0 + float(a) * (c.p1 - c.p0);
-      if (low(p)) stamp_disc(p.x(), p.y(), c.r0 + a * (c.r1 - c.r0));
-    }
-  }
-  for (const Disc& d : w.discs)
-    if (d.label == id(SemanticClass::Shrub) && low(d.center)) stamp_disc(d.center.x(), d.center.y(), d.radius);
-  for (const Sphere& s : w.spheres)
-    if ((s.label == id(SemanticClass::Rock) || s.label == id(SemanticClass::Shrub)) && low(s.center))
-      stamp_disc(s.center.x(), s.center.y(), s.radius);
-  for (const Mesh& m : w.meshes) {
-    if (m.label != id(SemanticClass::Rock) || m.vertices.empty()) continue;
-    Eigen::Vector3f lo = m.vertices[0], hi = m.vertices[0];
-    for (const auto& v : m.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-    const Eigen::Vector3f c = 0.5f * (lo + hi);
-    stamp_disc(c.x(), c.y(), 0.5 * std::max(hi.x() - lo.x(), hi.y() - lo.y()));
-  }
+  for (const ObstacleDisc& d : low_obstacles(w, robot_height, true)) stamp_disc(d.center.x(), d.center.y(), d.radius);
   return mask;
 }
 

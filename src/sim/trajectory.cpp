@@ -246,23 +246,25 @@ void backpack_motion(std::vector<Eigen::Vector3d>& rpy, Rng& rng, double dt, con
   }
 }
 
-// Wheels on the ground: roll/pitch from the terrain normal averaged over the footprint
-// (centre and four points `half` m ahead, behind and to the sides).
 void follow_terrain(std::vector<Eigen::Vector3d>& rpy, const std::vector<Eigen::Vector3d>& pos,
                     const Heightfield& terrain, double half) {
   for (std::size_t j = 0; j < pos.size(); ++j) {
-    const double c = std::cos(rpy[j].z()), s = std::sin(rpy[j].z());
-    const Eigen::Vector2d f(c * half, s * half), l(-s * half, c * half), xy = pos[j].head<2>();
-    Eigen::Vector3d nsum = terrain.normal(xy.x(), xy.y());
-    for (const Eigen::Vector2d& o : {f, Eigen::Vector2d(-f), l, Eigen::Vector2d(-l)})
-      nsum += terrain.normal(xy.x() + o.x(), xy.y() + o.y());
-    const Eigen::Vector2d rp = roll_pitch_from_normal(nsum.normalized(), rpy[j].z());
+    const Eigen::Vector2d rp = terrain_roll_pitch(terrain, pos[j].head<2>(), rpy[j].z(), half);
     rpy[j].x() = rp.x();
     rpy[j].y() = rp.y();
   }
 }
 
 }  // namespace
+
+Eigen::Vector2d terrain_roll_pitch(const Heightfield& terrain, const Eigen::Vector2d& xy, double yaw, double half) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  const Eigen::Vector2d f(c * half, s * half), l(-s * half, c * half);
+  Eigen::Vector3d nsum = terrain.normal(xy.x(), xy.y());
+  for (const Eigen::Vector2d& o : {f, Eigen::Vector2d(-f), l, Eigen::Vector2d(-l)})
+    nsum += terrain.normal(xy.x() + o.x(), xy.y() + o.y());
+  return roll_pitch_from_normal(nsum.normalized(), yaw);
+}
 
 PlatformTrajectory PlatformTrajectory::from_control_points(const std::vector<Eigen::Vector3d>& positions,
                                                            const std::vector<Eigen::Vector3d>& rpy, double knot_dt) {

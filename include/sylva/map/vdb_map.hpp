@@ -73,6 +73,9 @@ class VdbMap {
 
   // All occupied voxels with their traversability probability, in the grid's (deterministic) order.
   std::vector<OccupiedVoxel> occupied_voxels() const;
+  // The occupied voxels with keys in [lo, hi] (inclusive), column by column (x, then y, then z up):
+  // a planner's window (navigation/cost_grid), without walking the whole map.
+  std::vector<OccupiedVoxel> occupied_voxels(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) const;
   // Every known voxel with its fixed-point occupancy log-odds.
   void for_each_known(const std::function<void(const Eigen::Vector3i&, std::int16_t)>& visit) const;
   std::size_t num_known() const;

@@ -76,7 +76,9 @@ class FrameSource {
 
  protected:
   SourceInfo info_;
-  std::vector<ImuSample> imu_;
+  // Mutable for a live source (sylva navigate's simulator), which appends the samples of scan k in
+  // read_scan(k): the runner's reader thread reads imu() only after read_scan, on the same thread.
+  mutable std::vector<ImuSample> imu_;
 };
 
 // The source for any INPUT kind; throws sylva::Error naming the path for anything else, for a

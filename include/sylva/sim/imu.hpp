@@ -8,6 +8,7 @@
 
 #include "sylva/core/imu_sample.hpp"
 #include "sylva/core/lie.hpp"
+#include "sylva/sim/random.hpp"
 #include "sylva/sim/trajectory.hpp"
 
 namespace sylva::sim {
@@ -27,6 +28,22 @@ struct ImuNoise {
 using sylva::ImuSample;  // core/imu_sample.hpp: t, acc (specific force), gyro, IMU frame
 
 constexpr double kGravity = 9.81;  // g^N = (0, 0, -kGravity)
+
+// The IMU as a running sensor: noise and bias state carried from call to call, so that a
+// trajectory that grows while it is driven (sylva navigate) is sampled like one planned up front.
+class ImuSimulator {
+ public:
+  ImuSimulator(const SE3& T_base_imu, double rate_hz, const ImuNoise& noise, std::uint64_t seed, double t0);
+  // The samples at t0 + k/rate in [next, t1): the trajectory must cover them.
+  std::vector<ImuSample> sample_until(const PlatformTrajectory& traj, double t1);
+
+ private:
+  SE3 T_base_imu_;
+  double rate_hz_, t0_, gyro_white_, acc_white_, gyro_walk_, acc_walk_;
+  std::size_t k_ = 0;
+  Rng rng_;
+  Eigen::Vector3d b_g_, b_a_;
+};
 
 // Samples at t0, t0 + 1/rate, ... < t1. T_base_imu is the IMU pose in the base frame.
 std::vector<ImuSample> simulate_imu(const PlatformTrajectory& traj, const SE3& T_base_imu, double rate_hz,

@@ -38,6 +38,11 @@ struct TrajectoryConfig {
   bool loop = false;
 };
 
+// Wheels on the ground: roll and pitch (rad) that put the base z axis on the terrain normal
+// averaged over the footprint (the centre and four points `half` m ahead, behind and to the sides)
+// for heading yaw.
+Eigen::Vector2d terrain_roll_pitch(const Heightfield& terrain, const Eigen::Vector2d& xy, double yaw, double half);
+
 // A C2 trajectory (cubic B-splines over position and roll/pitch/yaw, plus
 // analytic gait terms). For ground platforms the base follows the terrain:
 // wheels on the ground, roll and pitch from the terrain normal.

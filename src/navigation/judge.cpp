@@ -1,0 +1,89 @@
+#include "sylva/navigation/judge.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sylva::navigation {
+namespace {
+
+std::int64_t bucket(int bx, int by) { return (std::int64_t(bx) << 32) ^ std::int64_t(std::uint32_t(by)); }
+
+}  // namespace
+
+CollisionJudge::CollisionJudge(std::vector<sim::ObstacleDisc> rigid, Footprint footprint)
+    : rigid_(std::move(rigid)), footprint_(footprint) {
+  for (std::uint32_t i = 0; i < rigid_.size(); ++i) {
+    const sim::ObstacleDisc& d = rigid_[i];
+    buckets_[bucket(int(std::floor(d.center.x())), int(std::floor(d.center.y())))].push_back(i);
+    max_radius_ = std::max(max_radius_, d.radius);
+  }
+}
+
+// Disc against the footprint rectangle: the disc centre in the base frame, clamped to the rectangle.
+bool CollisionJudge::touches(const PlatformState& s, const sim::ObstacleDisc& d) const {
+  const Eigen::Vector2d r = d.center - s.xy();
+  const double c = std::cos(s.yaw), sn = std::sin(s.yaw);
+  const Eigen::Vector2d local(c * r.x() + sn * r.y(), -sn * r.x() + c * r.y());
+  const Eigen::Vector2d half(0.5 * footprint_.length, 0.5 * footprint_.width);
+  const Eigen::Vector2d nearest = local.cwiseMax(-half).cwiseMin(half);
+  return (local - nearest).squaredNorm() < d.radius * d.radius;
+}
+
+bool CollisionJudge::collides(const PlatformState& s, const std::vector<sim::ObstacleDisc>& moving) const {
+  for (const sim::ObstacleDisc& d : moving)
+    if (touches(s, d)) return true;
+  const double reach = 0.5 * std::hypot(footprint_.length, footprint_.width) + max_radius_;
+  const int x0 = int(std::floor(s.x - reach)), x1 = int(std::floor(s.x + reach));
+  const int y0 = int(std::floor(s.y - reach)), y1 = int(std::floor(s.y + reach));
+  for (int bx = x0; bx <= x1; ++bx)
+    for (int by = y0; by <= y1; ++by) {
+      const auto it = buckets_.find(bucket(bx, by));
+      if (it == buckets_.end()) continue;
+      for (std::uint32_t i : it->second)
+        if (touches(s, rigid_[i])) return true;
+    }
+  return false;
+}
+
+void InterventionLog::start(double t, const PlatformState& truth, const std::string& kind) {
+  events_.push_back({t, truth.xy(), kind});
+  // The point back_m back along the driven path (the start of the path if it is shorter).
+  double back = 0.0;
+  std::size_t k = driven_.size();
+  while (k > 1 && back < config_.back_m) back += (driven_[k - 1] - driven_[k - 2]).norm(), --k;
+  target_ = driven_.empty() ? truth.xy() : driven_[k - 1];
+  driven_.resize(k);  // the path driven back over is not driven again
+}
+
+void InterventionLog::observe(double t, const PlatformState& truth, double progress, bool collision) {
+  if (operator_active()) {
+    best_t_ = t;  // the stuck clock starts again when autonomy resumes
+    return;
+  }
+  if (driven_.empty() || (truth.xy() - driven_.back()).norm() >= 0.1) driven_.push_back(truth.xy());
+  if (progress > best_progress_ + config_.progress_m) best_progress_ = progress, best_t_ = t;
+  if (collision) start(t, truth, "collision");
+  else if (t - best_t_ >= config_.stuck_s) start(t, truth, "stuck");
+}
+
+std::optional<VelocityCommand> InterventionLog::operator_command(const PlatformState& truth, const PlatformLimits& limits) {
+  if (!target_) return std::nullopt;
+  const Eigen::Vector2d d = *target_ - truth.xy();
+  if (d.norm() < 0.15) {
+    target_.reset();  // back in place: autonomy resumes (best_t_ was reset at the start)
+    return std::nullopt;
+  }
+  const double c = std::cos(truth.yaw), s = std::sin(truth.yaw);
+  const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  const double v = -std::min(config_.operator_speed, limits.max_reverse);
+  // The arc through the target tangent to the heading, driven backwards (kappa = 2 y / L^2).
+  const double kappa = local.x() < 0.0 ? 2.0 * local.y() / std::max(local.squaredNorm(), 1e-6) : 0.0;
+  return VelocityCommand{v, std::clamp(v * kappa, -limits.max_yaw_rate, limits.max_yaw_rate)};
+}
+
+std::size_t InterventionLog::collisions() const {
+  return std::size_t(std::count_if(events_.begin(), events_.end(), [](const Intervention& e) { return e.kind == "collision"; }));
+}
+std::size_t InterventionLog::stuck() const { return events_.size() - collisions(); }
+
+}  // namespace sylva::navigation
