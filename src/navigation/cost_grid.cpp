@@ -125,15 +125,28 @@ void inflate(CostGrid& g, const PlannerConfig& c) {
   const std::size_t N = std::size_t(g.n) * g.n;
   std::vector<float> d(N, std::numeric_limits<float>::infinity());  // metres to the nearest lethal cell
   const int R = int(std::ceil((c.inflation_m + c.soft_m) / g.resolution));
+  struct Offset {
+    int di, dj;
+    float d;
+  };
+  std::vector<Offset> disc;
+  for (int dj = -R; dj <= R; ++dj)
+    for (int di = -R; di <= R; ++di)
+      if (std::hypot(di, dj) <= R) disc.push_back({di, dj, float(g.resolution * std::hypot(di, dj))});
   for (int j = 0; j < g.n; ++j)
     for (int i = 0; i < g.n; ++i) {
       if (g.at(i, j) != Cell::Lethal) continue;
-      for (int dj = -R; dj <= R; ++dj)
-        for (int di = -R; di <= R; ++di) {
-          if (!g.inside(i + di, j + dj)) continue;
-          float& e = d[std::size_t(j + dj) * g.n + (i + di)];
-          e = std::min(e, float(g.resolution * std::hypot(di, dj)));
-        }
+      d[std::size_t(j) * g.n + i] = 0.f;
+      // Only a lethal cell with a non-lethal 4-neighbour can be the nearest one to a free cell.
+      bool border = false;
+      for (const auto& [di, dj] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}})
+        border = border || (g.inside(i + di, j + dj) && g.at(i + di, j + dj) != Cell::Lethal);
+      if (!border) continue;
+      for (const Offset& o : disc) {
+        if (!g.inside(i + o.di, j + o.dj)) continue;
+        float& e = d[std::size_t(j + o.dj) * g.n + (i + o.di)];
+        e = std::min(e, o.d);
+      }
     }
   g.cost.assign(N, std::numeric_limits<float>::infinity());
   for (std::size_t s = 0; s < N; ++s) {

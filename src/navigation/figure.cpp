@@ -46,7 +46,8 @@ Canvas make_canvas(const LiveSimulator& sim) {
   Canvas c;
   c.lo = lo;
   c.height_m = hi.y() - lo.y();
-  c.im = viz::blank(int(std::ceil((hi.x() - lo.x()) * kPxPerM)), int(std::ceil(c.height_m * kPxPerM)) + 40, {236, 232, 220});
+  c.im = viz::blank(std::max(560, int(std::ceil((hi.x() - lo.x()) * kPxPerM))), int(std::ceil(c.height_m * kPxPerM)) + 40,
+                    {236, 232, 220});
   return c;
 }
 
@@ -86,9 +87,10 @@ void write_navigation_figure(const std::string& path, const LiveSimulator& sim, 
   c.disc(route.front(), 0.8, {0, 160, 0});
   c.disc(route.back(), 0.8, {200, 0, 0});
   char legend[200];
-  std::snprintf(legend, sizeof legend, "route grey, driven blue (operator magenta), odometry orange; %zu collisions (red), %zu stuck (yellow)",
-                sim.interventions().collisions(), sim.interventions().stuck());
-  viz::draw_text(c.im, 6, c.im.height - 30, legend, viz::kBlack, 1);
+  std::snprintf(legend, sizeof legend, "%zu collisions (red rings), %zu stuck (yellow rings)", sim.interventions().collisions(),
+                sim.interventions().stuck());
+  viz::draw_text(c.im, 6, c.im.height - 32, "route grey, driven blue (operator magenta), odometry orange", viz::kBlack, 1);
+  viz::draw_text(c.im, 6, c.im.height - 16, legend, viz::kBlack, 1);
   io::write_png(path, c.im);
 }
 

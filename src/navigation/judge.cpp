@@ -29,9 +29,9 @@ bool CollisionJudge::touches(const PlatformState& s, const sim::ObstacleDisc& d)
   return (local - nearest).squaredNorm() < d.radius * d.radius;
 }
 
-bool CollisionJudge::collides(const PlatformState& s, const std::vector<sim::ObstacleDisc>& moving) const {
+std::optional<sim::ObstacleDisc> CollisionJudge::contact(const PlatformState& s, const std::vector<sim::ObstacleDisc>& moving) const {
   for (const sim::ObstacleDisc& d : moving)
-    if (touches(s, d)) return true;
+    if (touches(s, d)) return d;
   const double reach = 0.5 * std::hypot(footprint_.length, footprint_.width) + max_radius_;
   const int x0 = int(std::floor(s.x - reach)), x1 = int(std::floor(s.x + reach));
   const int y0 = int(std::floor(s.y - reach)), y1 = int(std::floor(s.y + reach));
@@ -40,13 +40,13 @@ bool CollisionJudge::collides(const PlatformState& s, const std::vector<sim::Obs
       const auto it = buckets_.find(bucket(bx, by));
       if (it == buckets_.end()) continue;
       for (std::uint32_t i : it->second)
-        if (touches(s, rigid_[i])) return true;
+        if (touches(s, rigid_[i])) return rigid_[i];
     }
-  return false;
+  return std::nullopt;
 }
 
-void InterventionLog::start(double t, const PlatformState& truth, const std::string& kind) {
-  events_.push_back({t, truth.xy(), kind});
+void InterventionLog::start(double t, const PlatformState& truth, const std::string& kind, const std::string& object) {
+  events_.push_back({t, truth.xy(), kind, object});
   // The point back_m back along the driven path (the start of the path if it is shorter).
   double back = 0.0;
   std::size_t k = driven_.size();
@@ -55,15 +55,15 @@ void InterventionLog::start(double t, const PlatformState& truth, const std::str
   driven_.resize(k);  // the path driven back over is not driven again
 }
 
-void InterventionLog::observe(double t, const PlatformState& truth, double progress, bool collision) {
+void InterventionLog::observe(double t, const PlatformState& truth, double progress, bool collision, const std::string& object) {
   if (operator_active()) {
     best_t_ = t;  // the stuck clock starts again when autonomy resumes
     return;
   }
   if (driven_.empty() || (truth.xy() - driven_.back()).norm() >= 0.1) driven_.push_back(truth.xy());
   if (progress > best_progress_ + config_.progress_m) best_progress_ = progress, best_t_ = t;
-  if (collision) start(t, truth, "collision");
-  else if (t - best_t_ >= config_.stuck_s) start(t, truth, "stuck");
+  if (collision) start(t, truth, "collision", object);
+  else if (t - best_t_ >= config_.stuck_s) start(t, truth, "stuck", {});
 }
 
 std::optional<VelocityCommand> InterventionLog::operator_command(const PlatformState& truth, const PlatformLimits& limits) {

@@ -74,11 +74,12 @@ PointCloud LiveSimulator::advance(const VelocityCommand& command, std::vector<Im
     const PlatformState next = step(state_, op.value_or(command), limits_, dt);
     // The footprint touching a rigid object stops the robot where it touched (not while the
     // operator drives it back out).
-    collided = !op && judge_->collides(next, people_at(t));
+    const std::optional<sim::ObstacleDisc> hit = op ? std::nullopt : judge_->contact(next, people_at(t));
+    collided = hit.has_value();
     driven_m_ += (next.xy() - state_.xy()).norm();
     state_ = next;
     if (collided) state_.v = 0.0, state_.omega = 0.0;
-    log_.observe(t, state_, route_.progress(state_.xy()), collided);
+    log_.observe(t, state_, route_.progress(state_.xy()), collided, hit ? class_name(hit->label) : "");
     truth_.push_back({t, state_, op.has_value()});
   }
   push_control_point();

@@ -68,7 +68,7 @@ json navigation_block(const NavigateRequest& r, const LiveSimulator& sim, const 
   const Eigen::Vector2d goal = sim.route().points().back();
   const double to_goal = (sim.state().xy() - goal).norm();
   json events = json::array();
-  for (const Intervention& e : log.events()) events.push_back({{"t", e.t}, {"x", e.xy.x()}, {"y", e.xy.y()}, {"kind", e.kind}});
+  for (const Intervention& e : log.events()) events.push_back({{"t", e.t}, {"x", e.xy.x()}, {"y", e.xy.y()}, {"kind", e.kind}, {"object", e.object}});
   const Navigator* nav = c.navigator() ? &*c.navigator() : nullptr;
   const double sim_t = sim.time();
   return json{{"map", to_string(r.map)},

@@ -110,6 +110,16 @@ TEST(Cli, ErrorsAreOneLineAndExit1) {
   expect_one_error_line(r);
 }
 
+TEST(Cli, NavigateBadOptionsAreOneLineErrors) {
+  sylva::testing::TempDir dir;
+  for (const char* bad : {"--map octomap", "--preset rover", "--distance -5"}) {
+    const Result r = run(std::string("navigate --out ") + q(dir.file("nav")) + " " + bad);
+    EXPECT_EQ(r.code, 1) << bad;
+    expect_one_error_line(r);
+  }
+  EXPECT_EQ(run("navigate --map merged").code, 2);  // --out is required
+}
+
 TEST(Cli, UsageErrorsExit2) {
   Result r = run("info --no-such-flag x");
   EXPECT_EQ(r.code, 2);

@@ -26,8 +26,11 @@ struct Footprint {
 class CollisionJudge {
  public:
   CollisionJudge(std::vector<sim::ObstacleDisc> rigid, Footprint footprint);
-  // People (or anything moving) at this step, replaced each call to collides().
-  bool collides(const PlatformState& s, const std::vector<sim::ObstacleDisc>& moving = {}) const;
+  // The object the footprint touches (moving: the people at this step), if any.
+  std::optional<sim::ObstacleDisc> contact(const PlatformState& s, const std::vector<sim::ObstacleDisc>& moving = {}) const;
+  bool collides(const PlatformState& s, const std::vector<sim::ObstacleDisc>& moving = {}) const {
+    return contact(s, moving).has_value();
+  }
   const std::vector<sim::ObstacleDisc>& rigid() const { return rigid_; }
 
  private:
@@ -49,13 +52,14 @@ struct Intervention {
   double t = 0.0;
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();
   std::string kind;  // collision | stuck
+  std::string object;  // collision: the class of what was hit
 };
 
 class InterventionLog {
  public:
   explicit InterventionLog(InterventionConfig config = {}) : config_(config) {}
   // Once per control step with the true state: a collision or no progress starts an intervention.
-  void observe(double t, const PlatformState& truth, double progress, bool collision);
+  void observe(double t, const PlatformState& truth, double progress, bool collision, const std::string& object = {});
   // While the operator drives: the command that replaces the robot's (reverse pure pursuit to the
   // point back_m back along the driven path); nothing once autonomy resumes.
   std::optional<VelocityCommand> operator_command(const PlatformState& truth, const PlatformLimits& limits);
@@ -65,7 +69,7 @@ class InterventionLog {
   std::size_t stuck() const;
 
  private:
-  void start(double t, const PlatformState& truth, const std::string& kind);
+  void start(double t, const PlatformState& truth, const std::string& kind, const std::string& object);
   InterventionConfig config_;
   std::vector<Eigen::Vector2d> driven_;  // the true path, a point every 0.1 m
   std::vector<Intervention> events_;
