@@ -34,7 +34,6 @@ struct NavigateRequest {
 
 struct NavigateCallbacks {
   std::function<void(const std::string&)> warning = [](const std::string&) {};
-  std::function<void(double sim_s, double progress_m, double distance_m)> progress;
   const std::atomic<bool>* stop = nullptr;  // SIGINT: end the run with what was driven
 };
 
