@@ -37,7 +37,7 @@ void add_stages(pipeline::Runner& runner, const NavigateRequest& r, const pipeli
   if (r.map != MapVariant::Elevation) {
     learning::configure_threads();
     runner.add(std::make_unique<pipeline::ClassificationStage>(
-        learning::Classifier::load(r.model.empty() ? pipeline::default_model_path() : r.model)));
+        learning::Classifier::load(r.model.empty() ? pipeline::default_model_path() : r.model), s));
   }
   if (r.map == MapVariant::Vdb) {
     auto& map = static_cast<pipeline::MapStage&>(runner.add(std::make_unique<pipeline::MapStage>(r.config.map, s)));
