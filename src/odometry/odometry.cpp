@@ -151,7 +151,7 @@ void LidarInertialOdometry::refine_lidar_only(const TimedPoints& f, const Predic
   const double dt = f.end - times_.back();
   const std::vector<Eigen::Vector3d> coarse =
       config_.coarse_keypoint_factor > 1.0
-          ? voxel_downsample(r.keypoints, config_.coarse_keypoint_factor * 1.5 * config_.voxel_size)
+          ? voxel_downsample(r.keypoints, config_.coarse_keypoint_factor * kKeypointVoxelFactor * config_.voxel_size)
           : r.keypoints;
   r.reg = register_points(coarse, map_, p.pose, icp_options(r.sigma));
   Prediction q = p;

@@ -45,7 +45,7 @@ std::vector<Eigen::Vector3d> voxel_downsample(const std::vector<Eigen::Vector3d>
 std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3d>> double_downsample(
     const std::vector<Eigen::Vector3d>& points, double voxel_size) {
   std::vector<Eigen::Vector3d> merge = voxel_downsample(points, 0.5 * voxel_size);
-  std::vector<Eigen::Vector3d> keypoints = voxel_downsample(merge, 1.5 * voxel_size);
+  std::vector<Eigen::Vector3d> keypoints = voxel_downsample(merge, kKeypointVoxelFactor * voxel_size);
   return {std::move(merge), std::move(keypoints)};
 }
 

@@ -16,7 +16,11 @@ std::vector<Eigen::Vector3d> range_filter(const std::vector<Eigen::Vector3d>& po
 // Keeps the first point (in input order) of every voxel: deterministic.
 std::vector<Eigen::Vector3d> voxel_downsample(const std::vector<Eigen::Vector3d>& points, double voxel_size);
 
-// KISS-ICP double downsampling: {merge cloud at 0.5 v, registration keypoints at 1.5 v of the merge cloud}.
+// KISS-ICP's voxel of the registration keypoints, in units of the map voxel v.
+inline constexpr double kKeypointVoxelFactor = 1.5;
+
+// KISS-ICP double downsampling: {merge cloud at 0.5 v, registration keypoints at kKeypointVoxelFactor v of
+// the merge cloud}.
 std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3d>> double_downsample(
     const std::vector<Eigen::Vector3d>& points, double voxel_size);
 
