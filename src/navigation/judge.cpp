@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sylva/core/voxel_key.hpp"
+
 namespace sylva::navigation {
 namespace {
 
-std::int64_t bucket(int bx, int by) { return (std::int64_t(bx) << 32) ^ std::int64_t(std::uint32_t(by)); }
+// The 1 m bucket of the rigid discs: the project's voxel key of a 1 m cell at z = 0.
+std::uint64_t bucket(int bx, int by) { return pack_key(bx, by, 0); }
 
 }  // namespace
 
@@ -14,7 +17,7 @@ CollisionJudge::CollisionJudge(std::vector<sim::ObstacleDisc> rigid, Footprint f
     : rigid_(std::move(rigid)), footprint_(footprint) {
   for (std::uint32_t i = 0; i < rigid_.size(); ++i) {
     const sim::ObstacleDisc& d = rigid_[i];
-    buckets_[bucket(int(std::floor(d.center.x())), int(std::floor(d.center.y())))].push_back(i);
+    buckets_[bucket(voxel_coordinate(d.center.x(), 1.0), voxel_coordinate(d.center.y(), 1.0))].push_back(i);
     max_radius_ = std::max(max_radius_, d.radius);
   }
 }
@@ -33,8 +36,8 @@ std::optional<sim::ObstacleDisc> CollisionJudge::contact(const PlatformState& s,
   for (const sim::ObstacleDisc& d : moving)
     if (touches(s, d)) return d;
   const double reach = 0.5 * std::hypot(footprint_.length, footprint_.width) + max_radius_;
-  const int x0 = int(std::floor(s.x - reach)), x1 = int(std::floor(s.x + reach));
-  const int y0 = int(std::floor(s.y - reach)), y1 = int(std::floor(s.y + reach));
+  const int x0 = voxel_coordinate(s.x - reach, 1.0), x1 = voxel_coordinate(s.x + reach, 1.0);
+  const int y0 = voxel_coordinate(s.y - reach, 1.0), y1 = voxel_coordinate(s.y + reach, 1.0);
   for (int bx = x0; bx <= x1; ++bx)
     for (int by = y0; by <= y1; ++by) {
       const auto it = buckets_.find(bucket(bx, by));

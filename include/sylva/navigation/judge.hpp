@@ -37,7 +37,7 @@ class CollisionJudge {
   bool touches(const PlatformState& s, const sim::ObstacleDisc& d) const;
   std::vector<sim::ObstacleDisc> rigid_;
   Footprint footprint_;
-  std::unordered_map<std::int64_t, std::vector<std::uint32_t>> buckets_;
+  std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> buckets_;
   double max_radius_ = 0.0;
 };
 
