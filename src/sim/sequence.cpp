@@ -316,6 +316,23 @@ void ugv_meadow(Preset& p) {
   p.self_returns = true;
 }
 
+// Issue 24: the featureless corridor that made the LiDAR-only odometry drift unnoticed (ugv-trail
+// seed 5's start): the Warthog on a straight forest road sunk 1.2 m between uniform banks, nothing
+// else within the sensor's range. Translation along the road is unobservable for any scan matcher;
+// across it, the banks constrain it. 80 m of road behind the start (beyond the 60 m range).
+void ugv_corridor(Preset& p) {
+  ugv_trail(p);
+  p.world.size_m = 300.0;
+  p.world.straight_trail = true;
+  p.world.trail_start_m = 80.0;
+  p.world.trail_bank_m = 1.2;
+  p.world.max_slope_deg = 45.0;
+  p.world.relief_amplitude_m = 0.0;
+  p.world.stems_per_ha = 0, p.world.shrubs_per_ha = 0, p.world.grass_cover = 0;
+  p.world.rocks_per_ha = 0, p.world.deadwood_per_ha = 0, p.world.overhanging_branches_per_100m = 0;
+  p.world.walking_person = false;
+}
+
 // SimulateOptions' mounting (issue 20): height above the ground under the base, pitch, and the
 // body cut below the sensor where it would enclose it (a lower mount sits on the chassis).
 void apply_mounting(Preset& p, const SimulateOptions& opt) {
@@ -345,6 +362,7 @@ Preset preset(const std::string& name) {
   else if (name == "ugv-trail") ugv_trail(p);
   else if (name == "harvester") harvester(p);
   else if (name == "ugv-meadow") ugv_meadow(p);
+  else if (name == "ugv-corridor") ugv_corridor(p);
   else {
     std::string names;
     for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
@@ -353,7 +371,7 @@ Preset preset(const std::string& name) {
   return p;
 }
 
-std::vector<std::string> preset_names() { return {"backpack-forest", "ugv-trail", "harvester", "ugv-meadow"}; }
+std::vector<std::string> preset_names() { return {"backpack-forest", "ugv-trail", "harvester", "ugv-meadow", "ugv-corridor"}; }
 
 SimulateSummary simulate_sequence(const SimulateOptions& opt, const std::function<void(int, int)>& progress) {
   const auto t_total = std::chrono::steady_clock::now();

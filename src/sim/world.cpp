@@ -646,9 +646,16 @@ void lay_trails(World& w, Site& site) {
   Rng rng(site.cfg.seed, kTrail);
   const double half = site.half;
   const double margin = std::min(15.0, 0.3 * half);  // 15 m, less on tiles under 100 m
-  const Eigen::Vector2d start(-half + std::min(20.0, 0.4 * half), 0.0);
-  w.trails.push_back(make_trail(rng, half, start, 0.0, 0, 150.0, margin));
-  if (site.size >= 120) {
+  if (site.cfg.straight_trail) {  // issue 24's corridor: a straight line every 1 m, nothing crossing
+    std::vector<Eigen::Vector2d> line;
+    for (double x = -half + std::clamp(site.cfg.trail_start_m, 1.0, site.size - margin - 2.0); x <= half - margin; x += 1.0)
+      line.emplace_back(x, 0.0);
+    w.trails.push_back(line);
+  } else {
+    const Eigen::Vector2d start(-half + std::min(20.0, 0.4 * half), 0.0);
+    w.trails.push_back(make_trail(rng, half, start, 0.0, 0, 150.0, margin));
+  }
+  if (site.size >= 120 && !site.cfg.straight_trail) {
     const double xc = rng.uniform(-0.1, 0.3) * half;
     w.trails.push_back(make_trail(rng, half, {xc, -half + 20}, kPi / 2, 1, 0.0, margin));
   }
@@ -699,6 +706,11 @@ void cut_trails(std::vector<double>& H, std::vector<double>& on_trail, const Sit
   // the main trail's grade there.
   for (std::size_t k = site.lines.size(); k-- > 0;)
     flatten_trail(H, on_trail, hf, site.lines[k], trail_field(hf, site.lines[k], site.tw / 2 + 6.0), site.tw);
+  if (site.cfg.trail_bank_m > 0.0 && !site.lines.empty()) {  // the corridor's banks beside the main trail
+    const double flat = site.tw / 2 + 0.5;
+    const TrailField f = trail_field(hf, site.lines[0], flat + 3.5);
+    for (std::size_t k = 0; k < H.size(); ++k) H[k] += site.cfg.trail_bank_m * smoothstep(flat, flat + 3.0, f.d[k]);
+  }
   const double g = max_slope(H, hf), gmax = std::tan(std::clamp(site.cfg.max_slope_deg, 0.0, 89.0) * kDeg);
   if (g > gmax) {
     const double s = gmax / g;

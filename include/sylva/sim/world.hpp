@@ -39,6 +39,12 @@ struct WorldConfig {
   double grass_height_m = 0.5;  // mean blade height off the trail
   double grass_density = 1.0;   // scales the grass blade budget and the densest tuft spacing
   double grass_full_m = 15.0;   // full grass density within this distance of a trail, 35 % at +25 m
+  // Issue 24's corridor (ugv-corridor preset): the main trail straight along +x from trail_start_m
+  // inside the west edge, no crossing trail; trail_bank_m: the trail sunk that far below banks that
+  // rise over 3 m beside it (a sunken forest road: the scene is the same all along it).
+  bool straight_trail = false;
+  double trail_start_m = 20.0;  // straight_trail only (a meandering trail starts 20 m in)
+  double trail_bank_m = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -51,6 +57,7 @@ struct WorldConfig {
     v("trail_clearance_m", trail_clearance_m);
     v("walking_person", walking_person); v("open_band_m", open_band_m); v("open_stems_per_ha", open_stems_per_ha);
     v("grass_height_m", grass_height_m); v("grass_density", grass_density); v("grass_full_m", grass_full_m);
+    v("straight_trail", straight_trail); v("trail_start_m", trail_start_m); v("trail_bank_m", trail_bank_m);
   }
 };
 
