@@ -70,10 +70,12 @@ demo: build
 	@bash scripts/demo.sh $(BUILD_DIR)/sylva $(DATA)
 
 # Ends with the map's OctoMap comparison line (issue 6): vdb_vs_octomap speedup=... agreement=...,
+# issue 24's corridor (scripts/bench_corridor.sh: degenerate frames, drift with and without the IMU),
 # then the full system (issue 22): pipeline hz=... cpu_ms_per_frame=... busy_hz=... (one core kept busy)
 bench: build
 	@$(BUILD_DIR)/bench/sylva_bench --benchmark_min_time=0.2
 	@$(BUILD_DIR)/bench/sylva_bench_map --frames 10 --skip 20
+	@bash scripts/bench_corridor.sh $(BUILD_DIR)
 	@$(BUILD_DIR)/bench/sylva_bench_pipeline --frames 300
 
 # Unit tests under AddressSanitizer + UndefinedBehaviorSanitizer (CMakePresets.json: asan).

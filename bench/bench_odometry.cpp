@@ -117,7 +117,7 @@ int main(int argc, char** argv) try {
     const odometry::FrameResult r = lio.register_frame(scan, batch);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - c0).count());
     est.stamps.push_back(r.time), est.poses.push_back(r.pose);
-    gaps += r.imu_gap, iterations += r.iterations;
+    gaps += r.imu_gap, iterations += r.iterations, degenerate += r.degeneracy.degenerate;
     if (!a.verbose || k == 0) continue;
     const SE3 gt0 = io::pose_at(truth, est.stamps[k - 1]), gt1 = io::pose_at(truth, r.time);
     const SE3 e = (gt0.inverse() * gt1).inverse() * (est.poses[k - 1].inverse() * r.pose);  // relative-motion error
@@ -132,10 +132,13 @@ int main(int argc, char** argv) try {
   const nlohmann::json block = eval::odometry_block(truth, est);
   double mean = 0.0;
   for (double m : ms) mean += m / double(ms.size());
+  // Drift: the last position's error with the first pose aligned to the truth (issue 24's corridor).
+  const SE3 align = io::pose_at(truth, est.stamps[0]) * est.poses[0].inverse();
+  const double drift = ((align * est.poses.back()).translation() - io::pose_at(truth, est.stamps.back()).translation()).norm();
   std::printf("summary: %d frames, ATE %.4f m, RPE %.3f %%, %.2f ms/frame (p95 %.2f), %.1f iterations, %zu IMU-gap frames,"
-              " %zu degenerate\n",
+              " %zu degenerate, drift %.3f m\n",
               frames, block["ate_rmse_m"].get<double>(), block["rpe_percent"].get<double>(), mean, percentile(ms, 0.95),
-              iterations / double(frames), gaps, degenerate);
+              iterations / double(frames), gaps, degenerate, drift);
   if (!a.tum.empty()) io::write_tum(a.tum, est);
   std::printf("RPE by length:");
   for (const auto& [len, v] : block["rpe_percent_by_length"].items()) std::printf(" %s m %.2f %%", len.c_str(), v.get<double>());

@@ -12,6 +12,10 @@
 namespace sylva::odometry {
 namespace {
 
+// m/s^2: a kinematic acceleration (eq. 1) above this is a platform starting to move, not the
+// accelerometer's noise and bias (0.02 m/s^2 per axis in our IMUs' specification sheets).
+constexpr double kStillKinematicAcc = 0.1;
+
 // A scan's points range-filtered in the LiDAR frame, then in the base frame (D4.4 §2.2: B =
 // LiDAR frame from here on), with absolute times; a scan without times is instantaneous at stamp.
 TimedPoints to_base_frame(const PointCloud& scan, const SE3& T_base_lidar, double min_range, double max_range) {
@@ -79,7 +83,7 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
   const Prediction prediction = predict(frame.end);
   Registered r = register_scan(frame, prediction);
   const RegistrationResult& reg = r.reg;
-  update_state(prediction, reg.pose, frame.end);
+  update_state(prediction, reg.pose, frame.end, r.degeneracy);
   if (prediction.imu_used || map_update_due(reg.pose)) map_.update(r.merge, reg.pose), last_map_update_ = reg.pose;
 
   FrameResult out;
@@ -95,6 +99,7 @@ FrameResult LidarInertialOdometry::register_frame(const PointCloud& scan, const 
   out.correspondences = reg.correspondences;
   out.threshold = r.sigma;
   out.beta = reg.beta;
+  out.degeneracy = r.degeneracy;
   poses_.push_back(reg.pose), times_.push_back(frame.end);
   while (!imu_.empty() && imu_.front().t < frame.end - 1.0) imu_.pop_front();
   return out;
@@ -129,10 +134,12 @@ LidarInertialOdometry::Registered LidarInertialOdometry::register_scan(const Tim
   r.sigma = adaptive_.threshold();
   r.gravity = gravity_term(p);
   r.xi = p.xi;
-  if (!p.imu_used && config_.lidar_only_deskew_iterations > 0 && f.end - t_prev > 1e-6)
+  const bool refine = !p.imu_used && config_.lidar_only_deskew_iterations > 0 && f.end - t_prev > 1e-6;
+  if (refine)
     refine_lidar_only(f, p, r);
   else
     r.reg = register_keypoints(r.keypoints, p, r.sigma, r.gravity);
+  assess_and_hold(p, icp_options(refine ? std::min(r.sigma, config_.fine_threshold) : r.sigma).max_correspondence_distance, r);
   // The pose at the first point, from the motion model (for redeskew()).
   r.start_pose = p.imu_used ? r.reg.pose * p.model.delta(f.end - t_prev).inverse() * p.model.delta(f.start - t_prev)
                             : r.reg.pose * SE3::exp((f.start - f.end) * r.xi);
@@ -164,6 +171,19 @@ void LidarInertialOdometry::refine_lidar_only(const TimedPoints& f, const Predic
     r.reg.iterations += before;
   }
   r.xi = q.xi;
+}
+
+// Issue 24: how well the scene constrained this registration; in a degenerate direction ICP's
+// answer is whatever point-to-point matching slid to, so the motion prior's is kept (Zhang 2016).
+void LidarInertialOdometry::assess_and_hold(const Prediction& p, double max_distance, Registered& r) const {
+  if (!config_.degeneracy_check) return;
+  DegeneracyOptions opt;
+  opt.min_translation_ratio = config_.degeneracy_min_translation_ratio;
+  opt.min_rotation_ratio = config_.degeneracy_min_rotation_ratio;
+  const Eigen::Vector3d origin = r.reg.pose * T_base_lidar_.translation();
+  r.degeneracy = assess_degeneracy(r.keypoints, map_, r.reg.pose, origin, max_distance, opt);
+  // Standing still since the start, the scans repeat and ICP holds the pose even here.
+  if (config_.degeneracy_hold && !still_so_far_) r.reg.pose = hold_degenerate_directions(r.reg.pose, p.pose, r.degeneracy);
 }
 
 // Motion from the last scan end to t_end: the IMU motion model (D4.4 §2.1, eq. 7-9) where the
@@ -245,13 +265,17 @@ IcpOptions LidarInertialOdometry::icp_options(double sigma) const {
 }
 
 // After registration to `pose` at t_end: the adaptive threshold, the gyro bias and the velocity.
-void LidarInertialOdometry::update_state(const Prediction& p, const SE3& pose, double t_end) {
+void LidarInertialOdometry::update_state(const Prediction& p, const SE3& pose, double t_end, const Degeneracy& deg) {
   const SE3 T_prev = poses_.back();
   const double t_prev = times_.back(), dt = t_end - t_prev;
   const SE3 motion = T_prev.inverse() * pose;
   adaptive_.update(p.pose.inverse() * pose, motion);
+  // Still: the IMU says so (no rotation, no kinematic acceleration: ICP alone would miss a start
+  // along a degenerate direction) and ICP does not contradict it where it can (in a degenerate
+  // scene a still scan slides by centimetres along the weak direction).
+  const bool icp_still = deg.degenerate || (motion.translation().norm() < 0.02 && motion.so3().log().norm() < 1e-3);
   still_so_far_ = still_so_far_ && p.imu_used && p.avg.omega_B.norm() < config_.standstill_gyro_th &&
-                  motion.translation().norm() < 0.01 && motion.so3().log().norm() < 1e-3;
+                  p.model.acc_kin_B.norm() < kStillKinematicAcc && icp_still;
   if (still_so_far_ && config_.estimate_gyro_bias) {
     // Still standing since the start: the mean rate of every sample so far is the bias.
     for (const auto& s : imu_)
@@ -264,9 +288,20 @@ void LidarInertialOdometry::update_state(const Prediction& p, const SE3& pose, d
     const Eigen::Vector3d r_B = (p.pose.so3().inverse() * pose.so3()).log();
     gyro_bias_ -= config_.gyro_bias_gain * (T_base_imu_.so3().inverse() * r_B) / dt;
   }
-  if (p.imu_used) {
+  if (p.imu_used && still_so_far_) {
+    // Zero-velocity update while standing still since the start: otherwise the accelerometer's
+    // bias, which ICP cannot see along a degenerate direction, would already be a velocity.
+    velocity_filter_.reset(pose.translation(), 0.01);
+    velocity_N_ = velocity_filter_.v = Eigen::Vector3d::Zero();
+  } else if (p.imu_used) {
     velocity_filter_.predict(T_prev.so3() * p.model.acc_kin_B, dt, config_.velocity_accel_noise);
-    velocity_filter_.update(pose.translation(), config_.velocity_position_noise);
+    Eigen::Vector3d measured = pose.translation();
+    const bool held = config_.degeneracy_hold && deg.translation_degenerate;
+    const Eigen::Vector3d& u = deg.weak_translation;
+    // A held direction carries no measurement: the velocity along it is the accelerometer's alone.
+    if (held) measured -= u * u.dot(measured - velocity_filter_.p);
+    velocity_filter_.update(measured, config_.velocity_position_noise);
+    if (held) velocity_filter_.p += u * u.dot(pose.translation() - velocity_filter_.p);  // stays on the pose
     velocity_N_ = velocity_filter_.v;
   } else if (dt > 1e-6) {
     // Without IMU (or across a gap): the mean velocity over the interval; the filter restarts from it.

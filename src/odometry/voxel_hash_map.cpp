@@ -125,4 +125,21 @@ std::pair<Eigen::Vector3d, double> VoxelHashMap::closest_neighbor(const Eigen::V
   return {best, found ? std::sqrt(best_d2) : std::numeric_limits<double>::infinity()};
 }
 
+void VoxelHashMap::neighbors(const Eigen::Vector3d& q, double radius, std::vector<Eigen::Vector3d>& out) const {
+  // Only the voxels the sphere's bounding box touches: 8 at most for radius <= voxel_size / 2.
+  radius = std::min(radius, voxel_size_);
+  const VoxelKey lo = voxel_key(q - Eigen::Vector3d::Constant(radius), inv_voxel_size_);
+  const VoxelKey hi = voxel_key(q + Eigen::Vector3d::Constant(radius), inv_voxel_size_);
+  const double r2 = radius * radius;
+  for (int x = lo.x(); x <= hi.x(); ++x)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int z = lo.z(); z <= hi.z(); ++z) {
+        const std::int32_t v = find(VoxelKey(x, y, z));
+        if (v < 0) continue;
+        const Eigen::Vector3d* block = &points_[std::size_t(v) * cap_];
+        for (std::uint16_t k = 0; k < counts_[v]; ++k)
+          if ((block[k] - q).squaredNorm() <= r2) out.push_back(block[k]);
+      }
+}
+
 }  // namespace sylva::odometry

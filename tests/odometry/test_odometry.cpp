@@ -20,6 +20,7 @@
 #include "sylva/sim/sequence.hpp"
 #include "sylva/sim/trajectory.hpp"
 #include "sylva/sim/world.hpp"
+#include "simulated_run.hpp"
 
 using namespace sylva;
 using namespace sylva::odometry;
@@ -395,40 +396,17 @@ TEST(Odometry, InitialisesRollPitchFromStandstill) {
 // End to end on a short simulated ugv-trail sequence built in memory.
 class EndToEnd : public ::testing::Test {
  protected:
-  struct Data {
-    sim::Preset preset;
-    std::vector<PointCloud> scans;
-    std::vector<ImuSample> imu;
-    std::unique_ptr<sim::PlatformTrajectory> traj;
-  };
+  using Data = sylva::testing::SimulatedRun;
   static Data* data_;
   static void SetUpTestSuite() {
-    const auto t0 = std::chrono::steady_clock::now();
-    data_ = new Data;
-    data_->preset = sim::preset("ugv-trail");
-    sim::Preset& p = data_->preset;
+    sim::Preset p = sim::preset("ugv-trail");
     // Seed 6: seed 5's first 5 m became a corridor where nothing but the motion model fixes the
     // forward translation once the trail was cleared to 1.2 m (LiDAR-only error 1.07 m while
     // accelerating, 0.026 m with the IMU; docs/RESULTS.md).
     p.world.seed = 6;
     p.world.size_m = 100.0;
     p.trajectory.standstill_s = 1.0;
-    const sim::World world = sim::generate_world(p.world);
-    sim::Scene scene(world);
-    const sim::LidarModel lidar = sim::lidar_model(p.lidar);
-    const double period = 1.0 / lidar.rate_hz;
-    const int frames = 60;
-    data_->traj = std::make_unique<sim::PlatformTrajectory>(
-        sim::PlatformTrajectory::plan(world, p.platform, p.trajectory, frames * period + 1.0, 5));
-    data_->imu = sim::simulate_imu(*data_->traj, p.T_base_imu, p.imu_rate_hz, p.imu_noise, 6, 0.0,
-                                   frames * period + 1.5 / p.imu_rate_hz);
-    const auto sensor_pose = [&](double t) { return data_->traj->at(t).pose * p.T_base_lidar; };
-    for (int k = 0; k < frames; ++k) {
-      scene.set_time(k * period + 0.5 * period);
-      data_->scans.push_back(sim::simulate_scan(scene, lidar, sensor_pose, k * period, 1000 + k));
-    }
-    std::printf("[ sim      ] %d frames simulated in %.2f s\n", frames,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    data_ = sylva::testing::simulate_run(p, 60, 5, 6, 1000).release();
   }
   static void TearDownTestSuite() { delete data_, data_ = nullptr; }
 
@@ -439,7 +417,7 @@ class EndToEnd : public ::testing::Test {
     LidarInertialOdometry odo(cfg, data_->preset.T_base_lidar, data_->preset.T_base_imu);
     std::size_t next = 0;
     double total_s = 0.0, max_err = 0.0, err = 0.0;
-    int gaps = 0;
+    int gaps = 0, degenerate = 0;
     double iters = 0, kps = 0;
     int grav = 0;
     SE3 align;
@@ -454,6 +432,7 @@ class EndToEnd : public ::testing::Test {
       const FrameResult r = odo.register_frame(scan, imu);
       total_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       gaps += r.imu_gap;
+      degenerate += r.degeneracy.degenerate;
       grav += r.gravity_term;
       iters += r.iterations, kps += double(r.keypoints.size());
       const SE3 gt = data_->traj->at(r.time).pose;
@@ -464,6 +443,7 @@ class EndToEnd : public ::testing::Test {
       max_err = std::max(max_err, err);
     }
     EXPECT_EQ(gaps, 0);
+    EXPECT_EQ(degenerate, 0);  // a forest trail constrains every direction (issue 24: <= 1 % of frames)
     std::printf("[ odometry ] use_imu=%d: %zu frames, %.2f m, final error %.3f m, max %.3f m, %.1f ms/frame,"
                 " %.1f iterations, %.0f keypoints, gravity term on %d frames\n",
                 int(use_imu), data_->scans.size(), *path_length, err, max_err,

@@ -52,6 +52,13 @@ struct OdometryConfig {
   double fine_threshold = 0.2;       // m
   double map_update_distance = 0.5;  // m; LiDAR only: the map takes a scan after this much motion
   double map_update_angle = 0.1;     // rad, or this much turning (map_update_due)
+  // Degeneracy (degeneracy.hpp, issue 24): the point-to-plane Hessian at the registered pose; a frame
+  // whose weakest translation eigenvalue is below degeneracy_min_translation_ratio of the strongest
+  // is degenerate, and with degeneracy_hold the motion prior keeps the estimate along that direction.
+  bool degeneracy_check = true;
+  double degeneracy_min_translation_ratio = 0.03;
+  double degeneracy_min_rotation_ratio = 0.0;  // 0: rotation reported, never flagged
+  bool degeneracy_hold = true;
   double max_imu_gap_s = 0.05;     // a larger gap between samples falls back to constant velocity
   // Standstill initialisation: roll/pitch from the mean specific force, gyro bias from the mean rate.
   bool estimate_gyro_bias = true;
@@ -71,6 +78,9 @@ struct OdometryConfig {
     v("gyro_bias_gain", gyro_bias_gain); v("velocity_accel_noise", velocity_accel_noise);
     v("velocity_position_noise", velocity_position_noise); v("lidar_only_deskew_iterations", lidar_only_deskew_iterations); v("coarse_keypoint_factor", coarse_keypoint_factor); v("fine_threshold", fine_threshold);
     v("map_update_distance", map_update_distance); v("map_update_angle", map_update_angle);
+    v("degeneracy_check", degeneracy_check);
+    v("degeneracy_min_translation_ratio", degeneracy_min_translation_ratio);
+    v("degeneracy_min_rotation_ratio", degeneracy_min_rotation_ratio); v("degeneracy_hold", degeneracy_hold);
     v("max_imu_gap_s", max_imu_gap_s); v("estimate_gyro_bias", estimate_gyro_bias);
     v("standstill_gyro_th", standstill_gyro_th); v("standstill_acc_th", standstill_acc_th);
   }

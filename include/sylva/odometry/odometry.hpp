@@ -12,6 +12,7 @@
 #include "sylva/core/lie.hpp"
 #include "sylva/core/point_cloud.hpp"
 #include "sylva/odometry/config.hpp"
+#include "sylva/odometry/degeneracy.hpp"
 #include "sylva/odometry/deskew.hpp"
 #include "sylva/odometry/registration.hpp"
 #include "sylva/odometry/velocity_filter.hpp"
@@ -33,6 +34,7 @@ struct FrameResult {
   std::size_t correspondences = 0;
   double threshold = 0.0;    // adaptive correspondence threshold used
   double beta = 0.0;         // eq. 15
+  Degeneracy degeneracy;     // of the final registration (issue 24)
 };
 
 // A scan's points in the base frame with absolute times, range-filtered (register_frame's input).
@@ -74,6 +76,7 @@ class LidarInertialOdometry {
     Vector6d xi = Vector6d::Zero();                 // without IMU: the body twist the final deskew used
     double sigma = 0.0;                             // adaptive threshold used
     bool gravity = false;                           // eq. 13 applied
+    Degeneracy degeneracy;
   };
   // register_frame() steps, in order.
   void initialise(double t_end);
@@ -84,11 +87,12 @@ class LidarInertialOdometry {
   bool gravity_term(const Prediction& prediction) const;
   Registered register_scan(const TimedPoints& frame, const Prediction& prediction) const;
   void refine_lidar_only(const TimedPoints& frame, const Prediction& prediction, Registered& r) const;
+  void assess_and_hold(const Prediction& prediction, double max_distance, Registered& r) const;
   IcpOptions icp_options(double sigma) const;
   bool map_update_due(const SE3& pose) const;
   RegistrationResult register_keypoints(const std::vector<Eigen::Vector3d>& keypoints, const Prediction& prediction,
                                         double sigma, bool gravity) const;
-  void update_state(const Prediction& prediction, const SE3& pose, double t_end);
+  void update_state(const Prediction& prediction, const SE3& pose, double t_end, const Degeneracy& degeneracy);
 
   OdometryConfig config_;
   bool integrate_samples_;  // config_.imu_integration, decided once (not a string compare per scan)

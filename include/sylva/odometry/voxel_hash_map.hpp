@@ -44,6 +44,8 @@ class VoxelHashMap {
   // points closer than max_distance count: voxels farther than it are not even looked up.
   std::pair<Eigen::Vector3d, double> closest_neighbor(
       const Eigen::Vector3d& q, double max_distance = std::numeric_limits<double>::infinity()) const;
+  // Map points within radius (at most voxel_size) of q, appended to out.
+  void neighbors(const Eigen::Vector3d& q, double radius, std::vector<Eigen::Vector3d>& out) const;
 
  private:
   double voxel_size_, inv_voxel_size_, max_distance_;
