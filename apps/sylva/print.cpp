@@ -15,8 +15,11 @@ double mean_ms(const json& r, const char* stage) {
 void print_odometry_metrics(const json& r) {
   if (!r.contains("odometry")) return;
   const json& o = r["odometry"];
-  std::printf("  ATE %.3f m (SE(3) aligned), RPE %.2f %% over %.1f m\n", o["ate_rmse_m"].get<double>(),
-              o["rpe_percent"].get<double>(), o["path_length_m"].get<double>());
+  if (o.contains("ate_rmse_m"))
+    std::printf("  ATE %.3f m (SE(3) aligned), RPE %.2f %% over %.1f m\n", o["ate_rmse_m"].get<double>(),
+                o["rpe_percent"].get<double>(), o["path_length_m"].get<double>());
+  if (o.value("degenerate_frames", 0) > 0)
+    std::printf("  %d degenerate frames (frames.csv: degenerate; docs/formats.md)\n", o["degenerate_frames"].get<int>());
 }
 
 void print_grid_metrics(const json& r) {

@@ -49,8 +49,22 @@ py::dict diagnostics(const odometry::FrameResult& r) {
   d["gravity_term"] = r.gravity_term;
   d["imu_gap"] = r.imu_gap;
   d["first_frame"] = r.first_frame;
-  // Degeneracy diagnostics join here when odometry::FrameResult has them (issue 25 leaves the place).
+  // Issue 24: as frames.csv's degenerate, translation_ratio, rotation_ratio, weak_x/y/z.
+  const odometry::Degeneracy& g = r.degeneracy;
+  d["degenerate"] = g.degenerate;
+  d["translation_ratio"] = g.translation_ratio();
+  d["rotation_ratio"] = g.rotation_ratio();
+  d["weak_translation"] = py::make_tuple(g.weak_translation.x(), g.weak_translation.y(), g.weak_translation.z());
   return d;
+}
+
+// 6 x 6 pose covariance over (x, y, z, rx, ry, rz), as nav_msgs/Odometry.
+py::array_t<double> covariance_of(const odometry::Degeneracy& g) {
+  py::array_t<double> m({6, 6});
+  auto a = m.mutable_unchecked<2>();
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) a(i, j) = g.covariance(i, j);
+  return m;
 }
 
 class Odometry {
@@ -114,9 +128,14 @@ void bind_odometry(py::module_& m) {
       .def_property_readonly("gravity_term", [](const Registration& r) { return r.r.gravity_term; })
       .def_property_readonly("imu_gap", [](const Registration& r) { return r.r.imu_gap; })
       .def_property_readonly("first_frame", [](const Registration& r) { return r.r.first_frame; })
+      .def_property_readonly("degenerate", [](const Registration& r) { return r.r.degeneracy.degenerate; },
+                             "The scene left a translation direction unconstrained (issue 24; frames.csv degenerate).")
+      .def_property_readonly("covariance", [](const Registration& r) { return covariance_of(r.r.degeneracy); },
+                             "6 x 6 pose covariance (x, y, z, rx, ry, rz; m^2, rad^2), zero on the first frame.")
       .def_property_readonly("diagnostics", [](const Registration& r) { return diagnostics(r.r); },
                              "Dict of the diagnostics (iterations, correspondences, keypoints, threshold, beta, imu_used, "
-                             "gravity_term, imu_gap, first_frame); degeneracy joins here when the library reports it.")
+                             "gravity_term, imu_gap, first_frame, degenerate, translation_ratio, rotation_ratio, "
+                             "weak_translation).")
       .def("__array__", [](const Registration& r, py::object dtype, py::object) {
         py::array a = to_matrix(r.r.pose);
         return dtype.is_none() ? a : py::array(a.attr("astype")(dtype));

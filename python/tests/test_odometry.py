@@ -58,6 +58,9 @@ def test_trajectory_matches_cli_on_40_frames(cli, sequence, tmp_path):
         assert int(row["keypoints"]) == d["keypoints"]
         assert float(row["threshold_m"]) == pytest.approx(d["threshold"], rel=1e-5, abs=1e-6)
         assert int(row["imu_used"]) == int(d["imu_used"]) and int(row["gravity_term"]) == int(d["gravity_term"])
+        assert int(row["degenerate"]) == int(d["degenerate"]) == int(r.degenerate)
+        assert float(row["translation_ratio"]) == pytest.approx(d["translation_ratio"], abs=1e-5)
+        assert r.covariance.shape == (6, 6)
     assert report["icp"]["local_map_voxels"] == odo.local_map_voxels
 
 

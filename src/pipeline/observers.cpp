@@ -20,12 +20,20 @@ void TrajectoryRecorder::observe(const Frame& f) {
   trajectory_.poses.push_back(f.T_end);
   if (!f.odometry) return;
   const OdometryDiagnostics& d = *f.odometry;
-  if (csv_.empty()) csv_ = "frame,time_s,points,keypoints,iterations,correspondences,threshold_m,beta,imu_used,gravity_term,ms\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "%zu,%.6f,%zu,%zu,%d,%zu,%.5f,%.6g,%d,%d,%.2f\n", f.index, f.t_end, f.scan.size(),
-                d.keypoints, d.iterations, d.correspondences, d.threshold, d.beta, int(d.imu_used), int(d.gravity_term),
-                f.ms[std::size_t(StageId::Odometry)]);
+  if (csv_.empty())
+    csv_ = "frame,time_s,points,keypoints,iterations,correspondences,threshold_m,beta,imu_used,gravity_term,ms,"
+           "degenerate,translation_ratio,rotation_ratio,weak_x,weak_y,weak_z\n";
+  const odometry::Degeneracy& g = d.degeneracy;
+  char line[320];
+  std::snprintf(line, sizeof line, "%zu,%.6f,%zu,%zu,%d,%zu,%.5f,%.6g,%d,%d,%.2f,%d,%.5f,%.5f,%.3f,%.3f,%.3f\n", f.index,
+                f.t_end, f.scan.size(), d.keypoints, d.iterations, d.correspondences, d.threshold, d.beta,
+                int(d.imu_used), int(d.gravity_term), f.ms[std::size_t(StageId::Odometry)], int(g.degenerate),
+                g.translation_ratio(), g.rotation_ratio(), g.weak_translation.x(), g.weak_translation.y(),
+                g.weak_translation.z());
   csv_ += line;
+  degenerate_frames_ += g.degenerate ? 1 : 0;
+  if (g.assessed) translation_ratios_.push_back(g.translation_ratio());
+  covariances_.push_back(g.covariance);
   gravity_frames_ += d.gravity_term ? 1 : 0;
   iterations_ += std::size_t(std::max(d.iterations, 0));
   ++diagnosed_;
@@ -36,10 +44,13 @@ void TrajectoryRecorder::finish(json& report) {
   if (diagnosed_) {
     report["imu"]["gravity_term_frames"] = gravity_frames_;
     report["icp"]["iterations_mean"] = double(iterations_) / double(diagnosed_);
+    report["odometry"]["degenerate_frames"] = degenerate_frames_;
+    report["odometry"]["degeneracy"] = {{"assessed_frames", translation_ratios_.size()},
+                                        {"translation_ratio", eval::stats_ms(translation_ratios_)}};
   }
   if (!evaluate_ || source_.truth.scan_end_poses.empty() || trajectory_.empty()) return;
   try {
-    report["odometry"] = eval::odometry_block(io::read_tum(source_.truth.scan_end_poses), trajectory_);
+    report["odometry"].update(eval::odometry_block(io::read_tum(source_.truth.scan_end_poses), trajectory_));
   } catch (const Error& e) {  // e.g. a standing start: no SE(3) alignment of a point-like path
     notes_.push_back("no trajectory metrics: " + e.message());
   }

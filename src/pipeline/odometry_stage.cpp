@@ -38,7 +38,8 @@ void OdometryStage::process(Frame& f) {
     f.T_start = r.start_pose, f.T_end = r.pose;
     f.t_start = r.start_time, f.t_end = r.time;
     f.odometry = OdometryDiagnostics{r.keypoints.size(), r.correspondences, r.iterations, r.threshold,
-                                     r.beta,             r.imu_used,        r.gravity_term, r.imu_gap};
+                                     r.beta,             r.imu_used,        r.gravity_term, r.imu_gap,
+                                     r.degeneracy};
     f.posed = true;
   } else if (trajectory_) {
     f.T_start = io::pose_at(*trajectory_, f.t_start);

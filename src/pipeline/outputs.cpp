@@ -129,9 +129,14 @@ void write_grid_truth(const std::string& dir, const eval::GridTruthResult& t) {
 }
 
 void write_results_mcap(const std::string& path, const io::Trajectory& est, const map::VdbMap* vdb,
-                        const grid::SemanticGrid* grid) {
+                        const grid::SemanticGrid* grid, const std::vector<odometry::Matrix6d>& covariances) {
   ros::ResultBag bag(path);
-  for (std::size_t k = 0; k < est.size(); ++k) bag.add_pose(est.stamps[k], est.poses[k]);
+  const bool with_cov = covariances.size() == est.size();
+  for (std::size_t k = 0; k < est.size(); ++k) {
+    std::array<double, 36> c{};
+    if (with_cov) Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>>(c.data()) = covariances[k];
+    bag.add_pose(est.stamps[k], est.poses[k], with_cov ? &c : nullptr);
+  }
   const double stamp = est.size() ? est.stamps.back() : 0.0;
   if (vdb) {
     const PointCloud classified = map::classified_cloud(*vdb);

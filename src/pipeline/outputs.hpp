@@ -32,8 +32,9 @@ void write_grid_layers(const std::string& dir, const grid::GridMap& window);
 // DIR/ with the recorded layers on the world raster, the truth masks and evaluation.png (ON Fig. 7).
 void write_grid_truth(const std::string& dir, const eval::GridTruthResult& r);
 // Odometry + /tf + Path, the traversability classified cloud and the final grid as ROS 2 messages.
+// covariances: per pose of est (odometry's registration covariance, issue 24), or empty.
 void write_results_mcap(const std::string& path, const io::Trajectory& est, const map::VdbMap* vdb,
-                        const grid::SemanticGrid* grid);
+                        const grid::SemanticGrid* grid, const std::vector<odometry::Matrix6d>& covariances = {});
 // classify: scores/NNNNNN.bin (float32) and labels/NNNNNN.bin (uint8 Label4) per point of the file.
 void write_frame_scores(const std::string& out, const Frame& f);
 // fuse: the scan at the image time with its classes, and the projection overlay.

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <optional>
@@ -112,7 +113,8 @@ class RunThreads {
  public:
   RunThreads(const FrameSource& source, const RunnerConfig& config, const RunnerCallbacks& cb,
              std::vector<std::vector<Stage*>> groups, const std::vector<Observer*>& observers)
-      : source_(source), cb_(cb), groups_(std::move(groups)), observers_(observers), gate_(cb.warning), gaps_(cb.warning) {
+      : source_(source), cb_(cb), groups_(std::move(groups)), observers_(observers), gate_(cb.warning), gaps_(cb.warning, "IMU gap", "constant-velocity prediction until it ends"),
+        degenerate_(cb.warning, "degenerate registration", "the motion prior holds the pose along it (frames.csv: degenerate)") {
     for (std::size_t g = 0; g <= groups_.size(); ++g) queues_.push_back(std::make_unique<FrameQueue>(config.queue_capacity));
     for (std::size_t s = 0; s < kStageCount; ++s) arenas_[s] = std::make_unique<StageArena>();
   }
@@ -134,6 +136,7 @@ class RunThreads {
     for (std::size_t s = 0; s < kStageCount; ++s) stats_.stage_cpu_ms[s] += arenas_[s]->worker_ms();
     stats_.skipped = gate_.report();
     stats_.imu_gap_frames = gaps_.frames();
+    stats_.degenerate_frames = degenerate_.frames(), stats_.degenerate_stretches = degenerate_.stretches();
     stats_.threads = groups_.size() + 2;
     stats_.queue_high_water = nlohmann::json::object();
     static const char* const kThreadNames[] = {"odometry", "classification", "mapping"};
@@ -211,9 +214,18 @@ class RunThreads {
     }
   }
 
+  void degenerate_frame(const Frame& f) {
+    const odometry::Degeneracy& d = f.odometry->degeneracy;
+    char along[96];
+    std::snprintf(along, sizeof along, ", weakest translation along (%.2f, %.2f, %.2f)", d.weak_translation.x(),
+                  d.weak_translation.y(), d.weak_translation.z());
+    degenerate_.frame(f.index, f.t_end, d.degenerate, d.degenerate ? along : "");
+  }
+
   void observe() {
     while (std::optional<Frame> f = queues_.back()->pop()) {
       gaps_.frame(f->index, f->t_end, f->odometry && f->odometry->imu_gap);
+      if (f->odometry) degenerate_frame(*f);
       for (Observer* o : observers_) o->observe(*f);
       ++stats_.processed;
     }
@@ -226,7 +238,7 @@ class RunThreads {
   std::vector<std::unique_ptr<FrameQueue>> queues_;  // in front of each group, then to the observers
   ErrorSlot error_;
   ScanGate gate_;
-  ImuGapWarning gaps_;
+  StretchWarning gaps_, degenerate_;
   std::size_t imu_next_ = 0;
   std::array<std::unique_ptr<StageArena>, kStageCount> arenas_;
   RunStats stats_;

@@ -47,14 +47,15 @@ nlohmann::json ScanGate::report() const {
   return {{"count", skipped_}, {"by_reason", by_reason_}, {"frames", frames_}};
 }
 
-void ImuGapWarning::frame(std::size_t k, double t, bool gap) {
-  if (gap && !in_gap_) {
-    char line[128];
-    std::snprintf(line, sizeof line, "IMU gap at scan %zu (t = %.3f s): constant-velocity prediction until it ends", k, t);
-    warn_(line);
+void StretchWarning::frame(std::size_t k, double t, bool in, const std::string& detail) {
+  if (in && !in_) {
+    char at[96];
+    std::snprintf(at, sizeof at, " at scan %zu (t = %.3f s)", k, t);
+    warn_(what_ + at + detail + ": " + consequence_);
+    ++stretches_;
   }
-  in_gap_ = gap;
-  frames_ += gap ? 1 : 0;
+  in_ = in;
+  frames_ += in ? 1 : 0;
 }
 
 }  // namespace sylva::pipeline

@@ -361,7 +361,8 @@ json finish_command(const SystemRequest& r, const FrameSource& source, const Run
   if (P.map) map_outputs(j, r, P, p, est, truth);
   if (P.grid) grid_outputs(j, r, P, p);
   if (r.command == Command::Classify) classify_blocks(j, P);
-  if (!r.mcap.empty()) write_results_mcap(r.mcap, est, P.map ? &P.map->map() : nullptr, P.grid ? &P.grid->grid() : nullptr);
+  if (!r.mcap.empty()) write_results_mcap(r.mcap, est, P.map ? &P.map->map() : nullptr, P.grid ? &P.grid->grid() : nullptr,
+                                        P.trajectory.covariances());
   j["peak_rss_mb"] = eval::peak_rss_mb();
   write_file_atomic((out / "report.json").string(), j.dump(2) + "\n");
   if (P.map || P.grid) viz::write_report_html(r.out, j, est, truth);

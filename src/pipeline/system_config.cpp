@@ -19,6 +19,10 @@ void validate_odometry(const odometry::OdometryConfig& c) {
     bad("odometry.imu_integration", "must be samples or average");
   if (!(c.gravity > 0)) bad("odometry.gravity", "must be positive");
   if (!(c.max_imu_gap_s > 0)) bad("odometry.max_imu_gap_s", "must be positive");
+  if (!(c.degeneracy_min_translation_ratio >= 0 && c.degeneracy_min_translation_ratio < 1))
+    bad("odometry.degeneracy_min_translation_ratio", "must be in [0, 1)");
+  if (!(c.degeneracy_min_rotation_ratio >= 0 && c.degeneracy_min_rotation_ratio < 1))
+    bad("odometry.degeneracy_min_rotation_ratio", "must be in [0, 1)");
 }
 
 void validate_map(const map::MapConfig& c) {

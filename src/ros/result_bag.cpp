@@ -51,9 +51,10 @@ ResultBag::ResultBag(const std::string& path, ResultBagOptions options)
   path_.header.frame_id = opt_.odom_frame;
 }
 
-void ResultBag::add_pose(double t, const SE3& T) {
+void ResultBag::add_pose(double t, const SE3& T, const std::array<double, 36>* covariance) {
   Odometry o;
   o.header = {from_seconds(t), opt_.odom_frame};
+  if (covariance) o.pose_covariance = *covariance;
   o.child_frame_id = opt_.base_frame;
   o.pose = pose_of(T);
   w_.write(odom_ch_, ns_of(t), encode(o));

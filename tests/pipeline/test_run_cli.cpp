@@ -67,7 +67,8 @@ TEST(RunCli, LabelsWritesEverything) {
   EXPECT_GT(r["hz"].get<double>(), 0.0);
   EXPECT_GT(r["peak_rss_mb"].get<double>(), 0.0);
   // The simulated platforms start standing still: over a few frames the path can be too short to align.
-  if (r.contains("odometry")) {
+  EXPECT_EQ(r["odometry"]["degenerate_frames"].get<int>(), 0);  // issue 24: a forest trail is not degenerate
+  if (r["odometry"].contains("ate_rmse_m")) {
     for (const char* k : {"ate_rmse_m", "rpe_percent", "rpe_percent_by_length", "path_length_m"})
       EXPECT_TRUE(r["odometry"].contains(k)) << k;
     EXPECT_LT(r["odometry"]["ate_rmse_m"].get<double>(), 0.2);

@@ -88,6 +88,20 @@ TEST_F(SequenceBag, OdometryOnTheBagEqualsOdometryOnTheSequence) {
   std::size_t poses = 0;
   res->read({"/sylva/path"}, [&](const ros::BagMessage& m) { poses = ros::decode<ros::Path>(m.data, "").poses.size(); });
   EXPECT_EQ(poses, 25u);
+  // Issue 24: the registration's covariance in each Odometry after the first scan: symmetric,
+  // positive variances (metres and radians squared, far below 1 in a forest).
+  std::size_t with_covariance = 0;
+  res->read({"/sylva/odometry"}, [&](const ros::BagMessage& m) {
+    const auto o = ros::decode<ros::Odometry>(m.data, "");
+    if (o.pose_covariance[0] == 0.0) return;
+    ++with_covariance;
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_GT(o.pose_covariance[i * 7], 0.0);
+      EXPECT_LT(o.pose_covariance[i * 7], 1.0);
+      for (int j = 0; j < 6; ++j) EXPECT_DOUBLE_EQ(o.pose_covariance[i * 6 + j], o.pose_covariance[j * 6 + i]);
+    }
+  });
+  EXPECT_GE(with_covariance, 23u);
   // Topic options: a wrong name is an error naming the topic; a non-bag input rejects them.
   EXPECT_EQ(sylva_cmd("odometry " + bag + " --out " + dir_->file("O3") + " --lidar-topic /nope"), 1);
   EXPECT_EQ(sylva_cmd("odometry " + seq() + " --out " + dir_->file("O3") + " --imu-topic /imu"), 1);

@@ -17,6 +17,7 @@
 #include "sylva/core/point_cloud.hpp"
 #include "sylva/fusion/fusion.hpp"
 #include "sylva/fusion/segmentation.hpp"
+#include "sylva/odometry/degeneracy.hpp"
 
 namespace sylva::grid {
 class GridMap;
@@ -43,6 +44,7 @@ struct OdometryDiagnostics {
   int iterations = 0;
   double threshold = 0.0, beta = 0.0;
   bool imu_used = false, gravity_term = false, imu_gap = false;
+  odometry::Degeneracy degeneracy;  // issue 24
 };
 
 struct Frame {

@@ -31,6 +31,8 @@ class TrajectoryRecorder : public Observer {
   void observe(const Frame& f) override;
   void finish(nlohmann::json& report) override;
   const io::Trajectory& trajectory() const { return trajectory_; }
+  // Per trajectory pose with odometry diagnostics (issue 24): the registration's covariance.
+  const std::vector<odometry::Matrix6d>& covariances() const { return covariances_; }
   // frames.csv (docs/formats.md): what a user checks when a run goes wrong.
   const std::string& frames_csv() const { return csv_; }
   // Warnings of the last finish() (no metrics: e.g. a path too short to align).
@@ -41,7 +43,9 @@ class TrajectoryRecorder : public Observer {
   bool evaluate_;
   io::Trajectory trajectory_;
   std::string csv_;
-  std::size_t gravity_frames_ = 0, iterations_ = 0, diagnosed_ = 0;
+  std::size_t gravity_frames_ = 0, iterations_ = 0, diagnosed_ = 0, degenerate_frames_ = 0;
+  std::vector<double> translation_ratios_;         // of the assessed frames (report's distribution)
+  std::vector<odometry::Matrix6d> covariances_;    // per pose, for the Odometry messages
   std::vector<std::string> notes_;
 };
 

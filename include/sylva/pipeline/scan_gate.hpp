@@ -46,18 +46,22 @@ class ScanGate {
   std::vector<std::size_t> frames_;
 };
 
-// One warning per run of consecutive frames that had an IMU gap (the odometry then predicts
-// with constant velocity); counts the frames.
-class ImuGapWarning {
+// One warning per run of consecutive frames in a condition the robot drives on through (an IMU
+// gap: constant-velocity prediction; a degenerate registration: issue 24): "<what> at scan k (t =
+// ... s)<detail>: <consequence>". Counts the frames and the runs.
+class StretchWarning {
  public:
-  explicit ImuGapWarning(WarningSink warn) : warn_(std::move(warn)) {}
-  void frame(std::size_t k, double t, bool gap);
+  StretchWarning(WarningSink warn, std::string what, std::string consequence)
+      : warn_(std::move(warn)), what_(std::move(what)), consequence_(std::move(consequence)) {}
+  void frame(std::size_t k, double t, bool in, const std::string& detail = "");
   std::size_t frames() const { return frames_; }
+  std::size_t stretches() const { return stretches_; }
 
  private:
   WarningSink warn_;
-  bool in_gap_ = false;
-  std::size_t frames_ = 0;
+  std::string what_, consequence_;
+  bool in_ = false;
+  std::size_t frames_ = 0, stretches_ = 0;
 };
 
 }  // namespace sylva::pipeline

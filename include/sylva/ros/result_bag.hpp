@@ -38,8 +38,9 @@ GridMap to_grid_map(const GridLayers& grid);
 class ResultBag {
  public:
   explicit ResultBag(const std::string& path, ResultBagOptions options = {});
-  // T_odom_base at time t: an Odometry message and a /tf transform; kept for the Path.
-  void add_pose(double t, const SE3& T_odom_base);
+  // T_odom_base at time t: an Odometry message and a /tf transform; kept for the Path. covariance:
+  // the pose's, row-major over (x, y, z, rx, ry, rz) as nav_msgs/Odometry has it; null: all zero.
+  void add_pose(double t, const SE3& T_odom_base, const std::array<double, 36>* covariance = nullptr);
   // The cloud must carry an extra field named "traversability".
   void add_traversability_cloud(const PointCloud& cloud, const std::string& frame);
   void add_grid(const GridLayers& grid);
