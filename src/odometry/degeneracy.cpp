@@ -26,7 +26,9 @@ struct Plane {
 Plane local_plane(const VoxelHashMap& map, const Eigen::Vector3d& m, double max_planarity,
                   std::vector<Eigen::Vector3d>& scratch) {
   scratch.clear();
-  map.neighbors(m, map.voxel_size(), scratch);  // half a voxel: too few points to call a surface (tests)
+  // 3/4 voxel: ~30 points on a surface at KISS-ICP's spacing, 2-3 voxels per axis to look at; half a
+  // voxel gave too few points to call a surface (test_degeneracy).
+  map.neighbors(m, 0.75 * map.voxel_size(), scratch);
   Plane out;
   if (scratch.size() < 5) return out;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();

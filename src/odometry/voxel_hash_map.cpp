@@ -134,6 +134,10 @@ void VoxelHashMap::neighbors(const Eigen::Vector3d& q, double radius, std::vecto
   for (int x = lo.x(); x <= hi.x(); ++x)
     for (int y = lo.y(); y <= hi.y(); ++y)
       for (int z = lo.z(); z <= hi.z(); ++z) {
+        // Skip a voxel whose cube lies farther than radius before looking it up.
+        const Eigen::Vector3d corner = voxel_corner(VoxelKey(x, y, z), voxel_size_);
+        const Eigen::Vector3d gap = (corner - q).cwiseMax(q - corner - Eigen::Vector3d::Constant(voxel_size_)).cwiseMax(0.0);
+        if (gap.squaredNorm() > r2) continue;
         const std::int32_t v = find(VoxelKey(x, y, z));
         if (v < 0) continue;
         const Eigen::Vector3d* block = &points_[std::size_t(v) * cap_];

@@ -149,7 +149,7 @@ TEST_F(Corridor, LidarOnlyFlagsTheRoadDirection) {
 TEST_F(Corridor, ImuCarriesThePoseThrough) {
   const Outcome held = run(true, true);
   EXPECT_GE(held.flagged_along, 0.9);
-  EXPECT_LT(held.final_error, 0.10);  // 0.03 m on this seed (issue 24: <= 0.10 m; other seeds in docs/RESULTS.md)
+  EXPECT_LT(held.final_error, 0.10);  // 0.046 m on this seed (issue 24: <= 0.10 m; other seeds in docs/RESULTS.md)
   // Without the hold, point-to-point ICP slides back along the banks and drags the velocity with it.
   EXPECT_GT(run(true, false).final_error, 2.0 * held.final_error);
 }

@@ -56,7 +56,7 @@ struct OdometryConfig {
   // whose weakest translation eigenvalue is below degeneracy_min_translation_ratio of the strongest
   // is degenerate, and with degeneracy_hold the motion prior keeps the estimate along that direction.
   bool degeneracy_check = true;
-  double degeneracy_min_translation_ratio = 0.03;
+  double degeneracy_min_translation_ratio = 0.05;
   double degeneracy_min_rotation_ratio = 0.0;  // 0: rotation reported, never flagged
   bool degeneracy_hold = true;
   double max_imu_gap_s = 0.05;     // a larger gap between samples falls back to constant velocity

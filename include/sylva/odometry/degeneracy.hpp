@@ -22,7 +22,7 @@ struct DegeneracyOptions {
   bool enabled = true;
   // Degenerate when the weakest eigenvalue of the translation (rotation) block is below this
   // fraction of the strongest. Chosen from measurements (docs/RESULTS.md "Degeneracy").
-  double min_translation_ratio = 0.03;
+  double min_translation_ratio = 0.05;
   double min_rotation_ratio = 0.0;  // 0: rotation reported, never flagged
   std::size_t max_samples = 1500;  // keypoints linearised (evenly strided), bounds the cost
   double max_planarity = 0.3;      // a normal counts when lambda_0 <= max_planarity * lambda_1
