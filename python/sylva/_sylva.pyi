@@ -51,6 +51,7 @@ class OdometryConfig(_Section):
     velocity_position_noise: float
     lidar_only_deskew_iterations: int
     coarse_keypoint_factor: float
+    refine_keypoint_factor: float
     fine_threshold: float
     map_update_distance: float
     map_update_angle: float

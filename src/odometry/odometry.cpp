@@ -144,23 +144,26 @@ LidarInertialOdometry::Registered LidarInertialOdometry::register_scan(const Tim
 // bends the scan by up to 1.4 deg and rigid ICP follows the bend (RPE 8 % on backpack-forest, as
 // KISS-ICP's 9 %). So: a coarse registration (keypoints thinned by coarse_keypoint_factor, the
 // adaptive sigma) from the prediction, then lidar_only_deskew_iterations times: deskew again with
-// the registered rotation rate, register again from there with sigma <= fine_threshold. The
-// translation rate stays the prediction's: taking it from the registration too feeds the previous
-// pose's error back into this one with gain about -1 (3 iterations diverged). docs/RESULTS.md.
+// the registered rotation rate, register again from there with sigma <= fine_threshold (all the
+// keypoints on the last pass, those thinned by refine_keypoint_factor before it: those passes only
+// find the rate). The translation rate stays the prediction's: taking it from the registration
+// too feeds the previous pose's error back into this one with gain about -1 (3 iterations
+// diverged). docs/RESULTS.md "Odometry".
 void LidarInertialOdometry::refine_lidar_only(const TimedPoints& f, const Prediction& p, Registered& r) const {
   const double dt = f.end - times_.back();
-  const std::vector<Eigen::Vector3d> coarse =
-      config_.coarse_keypoint_factor > 1.0
-          ? voxel_downsample(r.keypoints, config_.coarse_keypoint_factor * kKeypointVoxelFactor * config_.voxel_size)
-          : r.keypoints;
-  r.reg = register_points(coarse, map_, p.pose, icp_options(r.sigma));
+  const auto thinned = [&](const std::vector<Eigen::Vector3d>& keypoints, double factor) {
+    return factor > 1.0 ? voxel_downsample(keypoints, factor * kKeypointVoxelFactor * config_.voxel_size) : keypoints;
+  };
+  r.reg = register_points(thinned(r.keypoints, config_.coarse_keypoint_factor), map_, p.pose, icp_options(r.sigma));
   Prediction q = p;
   const IcpOptions fine = icp_options(std::min(r.sigma, config_.fine_threshold));
   for (int pass = 0; pass < config_.lidar_only_deskew_iterations; ++pass) {
     q.xi.tail<3>() = (poses_.back().so3().inverse() * r.reg.pose.so3()).log() / dt;  // registered rotation rate
     std::tie(r.merge, r.keypoints) = double_downsample(deskew(f.points, f.times, q, f.end), config_.voxel_size);
+    const bool last = pass + 1 == config_.lidar_only_deskew_iterations;
     const int before = r.reg.iterations;
-    r.reg = register_points(r.keypoints, map_, r.reg.pose, fine);
+    r.reg = register_points(last ? r.keypoints : thinned(r.keypoints, config_.refine_keypoint_factor), map_,
+                            r.reg.pose, fine);
     r.reg.iterations += before;
   }
   r.xi = q.xi;

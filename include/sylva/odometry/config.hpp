@@ -45,10 +45,12 @@ struct OdometryConfig {
   double velocity_position_noise = 0.01;  // m
   // LiDAR only (use_imu = false, or across an IMU gap; LidarInertialOdometry::refine_lidar_only):
   // a coarse registration on keypoints thinned by coarse_keypoint_factor, then this many times a
-  // deskew with the registered rotation rate and a registration with sigma <= fine_threshold
-  // (0: KISS-ICP's single registration). docs/RESULTS.md "Odometry".
+  // deskew with the registered rotation rate and a registration with sigma <= fine_threshold, on
+  // keypoints thinned by refine_keypoint_factor but the last (0: KISS-ICP's single registration).
+  // docs/RESULTS.md "Odometry".
   int lidar_only_deskew_iterations = 2;
-  double coarse_keypoint_factor = 2.0;
+  double coarse_keypoint_factor = 4.0;
+  double refine_keypoint_factor = 2.0;
   double fine_threshold = 0.2;       // m
   double map_update_distance = 0.5;  // m; LiDAR only: the map takes a scan after this much motion
   double map_update_angle = 0.1;     // rad, or this much turning (map_update_due)
@@ -69,7 +71,8 @@ struct OdometryConfig {
     v("gravity_max_kinematic_acc", gravity_max_kinematic_acc); v("imu_integration", imu_integration); v("prior_kappa_rotation", prior_kappa_rotation);
     v("prior_kappa_translation", prior_kappa_translation);
     v("gyro_bias_gain", gyro_bias_gain); v("velocity_accel_noise", velocity_accel_noise);
-    v("velocity_position_noise", velocity_position_noise); v("lidar_only_deskew_iterations", lidar_only_deskew_iterations); v("coarse_keypoint_factor", coarse_keypoint_factor); v("fine_threshold", fine_threshold);
+    v("velocity_position_noise", velocity_position_noise); v("lidar_only_deskew_iterations", lidar_only_deskew_iterations); v("coarse_keypoint_factor", coarse_keypoint_factor);
+    v("refine_keypoint_factor", refine_keypoint_factor); v("fine_threshold", fine_threshold);
     v("map_update_distance", map_update_distance); v("map_update_angle", map_update_angle);
     v("max_imu_gap_s", max_imu_gap_s); v("estimate_gyro_bias", estimate_gyro_bias);
     v("standstill_gyro_th", standstill_gyro_th); v("standstill_acc_th", standstill_acc_th);
