@@ -3,7 +3,6 @@
 // when it returns, and stay within 2x the ATE of the same run without the gap. A short
 // backpack-forest sequence (XT32, bobbing gait, yaw sway) is simulated in memory once.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <memory>
 
@@ -11,12 +10,8 @@
 
 #include "sylva/eval/trajectory_metrics.hpp"
 #include "sylva/odometry/odometry.hpp"
-#include "sylva/sim/imu.hpp"
-#include "sylva/sim/lidar.hpp"
-#include "sylva/sim/scene.hpp"
 #include "sylva/sim/sequence.hpp"
-#include "sylva/sim/trajectory.hpp"
-#include "sylva/sim/world.hpp"
+#include "simulated_run.hpp"
 
 using namespace sylva;
 using namespace sylva::odometry;
@@ -27,37 +22,14 @@ constexpr int kFrames = 130;        // 13 s at 10 Hz: 2 s standstill, 2 s ramp, 
 constexpr double kGapStart = 4.5;   // s, at cruise speed
 constexpr double kGapLength = 5.0;  // s: ~50 scans without IMU
 
-struct Sequence {
-  sim::Preset preset;
-  std::vector<PointCloud> scans;
-  std::vector<ImuSample> imu;
-  std::unique_ptr<sim::PlatformTrajectory> traj;
-};
+using Sequence = sylva::testing::SimulatedRun;
 
 const Sequence& backpack_sequence() {
   static const std::unique_ptr<Sequence> seq = [] {
-    const auto t0 = std::chrono::steady_clock::now();
-    auto s = std::make_unique<Sequence>();
-    s->preset = sim::preset("backpack-forest");
-    sim::Preset& p = s->preset;
+    sim::Preset p = sim::preset("backpack-forest");
     p.world.seed = 26;
     p.world.size_m = 80.0;  // the walk covers ~15 m from the centre
-    const sim::World world = sim::generate_world(p.world);
-    sim::Scene scene(world);
-    const sim::LidarModel lidar = sim::lidar_model(p.lidar);
-    const double period = 1.0 / lidar.rate_hz;
-    s->traj = std::make_unique<sim::PlatformTrajectory>(
-        sim::PlatformTrajectory::plan(world, p.platform, p.trajectory, kFrames * period + 1.0, 26));
-    s->imu = sim::simulate_imu(*s->traj, p.T_base_imu, p.imu_rate_hz, p.imu_noise, 27, 0.0,
-                               kFrames * period + 1.5 / p.imu_rate_hz);
-    const auto sensor_pose = [&](double t) { return s->traj->at(t).pose * p.T_base_lidar; };
-    for (int k = 0; k < kFrames; ++k) {
-      scene.set_time(k * period + 0.5 * period);
-      s->scans.push_back(sim::simulate_scan(scene, lidar, sensor_pose, k * period, 2600 + k));
-    }
-    std::printf("[ sim      ] %d backpack-forest frames simulated in %.2f s\n", kFrames,
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    return s;
+    return sylva::testing::simulate_run(p, kFrames, 26, 27, 2600);
   }();
   return *seq;
 }
