@@ -21,7 +21,7 @@ struct Plane {
   bool ok = false;
 };
 
-// The surface normal at m: the least-variance direction of the map points within one voxel size,
+// The surface normal at m: the least-variance direction of the map points around it,
 // if they are thin enough to be a surface (a trunk's face, the ground, a bank), else none.
 Plane local_plane(const VoxelHashMap& map, const Eigen::Vector3d& m, double max_planarity,
                   std::vector<Eigen::Vector3d>& scratch) {
