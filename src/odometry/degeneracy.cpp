@@ -146,9 +146,11 @@ SE3 hold_degenerate_directions(const SE3& registered, const SE3& predicted, cons
     const Eigen::Vector3d& u = d.weak_translation;
     t -= u * u.dot(t - predicted.translation());
   }
-  Eigen::Vector3d phi = (R * predicted.so3().inverse()).log();  // left: R = exp(phi) R_pred
-  if (d.rotation_degenerate) phi -= d.weak_rotation * d.weak_rotation.dot(phi);
-  R = SO3::exp(phi) * predicted.so3();
+  if (d.rotation_degenerate) {
+    const Eigen::Vector3d& u = d.weak_rotation;
+    const Eigen::Vector3d phi = (R * predicted.so3().inverse()).log();  // left: R = exp(phi) R_pred
+    R = SO3::exp(phi - u * u.dot(phi)) * predicted.so3();
+  }
   return SE3(R, t);
 }
 

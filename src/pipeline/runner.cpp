@@ -113,7 +113,8 @@ class RunThreads {
  public:
   RunThreads(const FrameSource& source, const RunnerConfig& config, const RunnerCallbacks& cb,
              std::vector<std::vector<Stage*>> groups, const std::vector<Observer*>& observers)
-      : source_(source), cb_(cb), groups_(std::move(groups)), observers_(observers), gate_(cb.warning), gaps_(cb.warning, "IMU gap", "constant-velocity prediction until it ends"),
+      : source_(source), cb_(cb), groups_(std::move(groups)), observers_(observers), gate_(cb.warning),
+        gaps_(cb.warning, "IMU gap", "constant-velocity prediction until it ends"),
         degenerate_(cb.warning, "degenerate registration", "the motion prior holds the pose along it (frames.csv: degenerate)") {
     for (std::size_t g = 0; g <= groups_.size(); ++g) queues_.push_back(std::make_unique<FrameQueue>(config.queue_capacity));
     for (std::size_t s = 0; s < kStageCount; ++s) arenas_[s] = std::make_unique<StageArena>();
@@ -136,7 +137,6 @@ class RunThreads {
     for (std::size_t s = 0; s < kStageCount; ++s) stats_.stage_cpu_ms[s] += arenas_[s]->worker_ms();
     stats_.skipped = gate_.report();
     stats_.imu_gap_frames = gaps_.frames();
-    stats_.degenerate_frames = degenerate_.frames(), stats_.degenerate_stretches = degenerate_.stretches();
     stats_.threads = groups_.size() + 2;
     stats_.queue_high_water = nlohmann::json::object();
     static const char* const kThreadNames[] = {"odometry", "classification", "mapping"};
@@ -216,10 +216,11 @@ class RunThreads {
 
   void degenerate_frame(const Frame& f) {
     const odometry::Degeneracy& d = f.odometry->degeneracy;
-    char along[96];
-    std::snprintf(along, sizeof along, ", weakest translation along (%.2f, %.2f, %.2f)", d.weak_translation.x(),
-                  d.weak_translation.y(), d.weak_translation.z());
-    degenerate_.frame(f.index, f.t_end, d.degenerate, d.degenerate ? along : "");
+    char along[96] = "";
+    if (d.degenerate)
+      std::snprintf(along, sizeof along, ", weakest translation along (%.2f, %.2f, %.2f)", d.weak_translation.x(),
+                    d.weak_translation.y(), d.weak_translation.z());
+    degenerate_.frame(f.index, f.t_end, d.degenerate, along);
   }
 
   void observe() {

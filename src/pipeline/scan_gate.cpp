@@ -52,7 +52,6 @@ void StretchWarning::frame(std::size_t k, double t, bool in, const std::string& 
     char at[96];
     std::snprintf(at, sizeof at, " at scan %zu (t = %.3f s)", k, t);
     warn_(what_ + at + detail + ": " + consequence_);
-    ++stretches_;
   }
   in_ = in;
   frames_ += in ? 1 : 0;

@@ -34,7 +34,6 @@ struct RunnerCallbacks {
 
 struct RunStats {
   std::size_t frames_in_input = 0, processed = 0, imu_gap_frames = 0;
-  std::size_t degenerate_frames = 0, degenerate_stretches = 0;  // odometry (issue 24)
   nlohmann::json skipped;  // ScanGate::report()
   std::vector<std::size_t> images_unreadable;  // frames whose camera image could not be read (they go on without)
   bool interrupted = false;

@@ -48,20 +48,19 @@ class ScanGate {
 
 // One warning per run of consecutive frames in a condition the robot drives on through (an IMU
 // gap: constant-velocity prediction; a degenerate registration: issue 24): "<what> at scan k (t =
-// ... s)<detail>: <consequence>". Counts the frames and the runs.
+// ... s)<detail>: <consequence>". Counts the frames.
 class StretchWarning {
  public:
   StretchWarning(WarningSink warn, std::string what, std::string consequence)
       : warn_(std::move(warn)), what_(std::move(what)), consequence_(std::move(consequence)) {}
   void frame(std::size_t k, double t, bool in, const std::string& detail = "");
   std::size_t frames() const { return frames_; }
-  std::size_t stretches() const { return stretches_; }
 
  private:
   WarningSink warn_;
   std::string what_, consequence_;
   bool in_ = false;
-  std::size_t frames_ = 0, stretches_ = 0;
+  std::size_t frames_ = 0;
 };
 
 }  // namespace sylva::pipeline
