@@ -139,7 +139,7 @@ LidarInertialOdometry::Registered LidarInertialOdometry::register_scan(const Tim
     refine_lidar_only(f, p, r);
   else
     r.reg = register_keypoints(r.keypoints, p, r.sigma, r.gravity);
-  assess_and_hold(p, icp_options(refine ? std::min(r.sigma, config_.fine_threshold) : r.sigma).max_correspondence_distance, r);
+  assess_and_hold(p, icp_options(refine ? fine_sigma(r.sigma) : r.sigma).max_correspondence_distance, r);
   // The pose at the first point, from the motion model (for redeskew()).
   r.start_pose = p.imu_used ? r.reg.pose * p.model.delta(f.end - t_prev).inverse() * p.model.delta(f.start - t_prev)
                             : r.reg.pose * SE3::exp((f.start - f.end) * r.xi);
@@ -163,7 +163,7 @@ void LidarInertialOdometry::refine_lidar_only(const TimedPoints& f, const Predic
   };
   r.reg = register_points(thinned(r.keypoints, config_.coarse_keypoint_factor), map_, p.pose, icp_options(r.sigma));
   Prediction q = p;
-  const IcpOptions fine = icp_options(std::min(r.sigma, config_.fine_threshold));
+  const IcpOptions fine = icp_options(fine_sigma(r.sigma));
   for (int pass = 0; pass < config_.lidar_only_deskew_iterations; ++pass) {
     q.xi.tail<3>() = (poses_.back().so3().inverse() * r.reg.pose.so3()).log() / dt;  // registered rotation rate
     std::tie(r.merge, r.keypoints) = double_downsample(deskew(f.points, f.times, q, f.end), config_.voxel_size);

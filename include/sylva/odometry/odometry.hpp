@@ -2,6 +2,7 @@
 // The LiDAR-inertial odometry pipeline of D4.4 §2 (KISS-ICP layout): predict with the
 // IMU motion model (or constant velocity), deskew, downsample twice, register to the
 // local map with the gravity term, update the map.
+#include <algorithm>
 #include <cstddef>
 #include <deque>
 #include <vector>
@@ -89,6 +90,8 @@ class LidarInertialOdometry {
   void refine_lidar_only(const TimedPoints& frame, const Prediction& prediction, Registered& r) const;
   void assess_and_hold(const Prediction& prediction, double max_distance, Registered& r) const;
   IcpOptions icp_options(double sigma) const;
+  // LiDAR only: the threshold of refine_lidar_only's re-deskew passes.
+  double fine_sigma(double sigma) const { return std::min(sigma, config_.fine_threshold); }
   bool map_update_due(const SE3& pose) const;
   RegistrationResult register_keypoints(const std::vector<Eigen::Vector3d>& keypoints, const Prediction& prediction,
                                         double sigma, bool gravity) const;
